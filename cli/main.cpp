@@ -11,6 +11,8 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
 
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/png_experiment.h"
@@ -27,10 +29,12 @@
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/version.h"
 #include "progress.h"
+#include "python_child.h"
 
 namespace fs = std::filesystem;
 using namespace pgaccs;
 using pgaccs::cli::Progress;
+using pgaccs::cli::run_python_module;
 
 namespace {
 
@@ -69,6 +73,20 @@ CLI::Validator integer_in(long long lo, long long hi) {
         return {};
       },
       fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+// A Dask scheduler's address, tcp://HOST:PORT or tls://HOST:PORT (Python checks that one answers).
+CLI::Validator dask_address() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        static const std::regex address(R"(^(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):([0-9]{1,5})$)");
+        std::smatch m;
+        if (!std::regex_match(text, m, address) || std::stoi(m[3].str()) < 1 || std::stoi(m[3].str()) > 65535) {
+          return fmt::format("'{}' is not a Dask scheduler address tcp://HOST:PORT (port 1-65535)", text);
+        }
+        return {};
+      },
+      "tcp://HOST:PORT");
 }
 
 // What every command that writes files takes.
@@ -128,8 +146,9 @@ int run_and_write(const Scenario& scenario, const LoadedScenario* loaded, const 
   nlohmann::json j = summary_json(r.summary);
   j["scenario"] = scenario_json(scenario);
   j["provenance"] = provenance_json(inputs, cmdline);
+  const std::string summary_text = j.dump(2) + "\n";  // before any file: nothing half written if it fails
   if (!t.no_trace) write_file_atomically(out_file(c.out_dir, "trace.csv"), trace_csv(r.trace));
-  write_file_atomically(out_file(c.out_dir, "summary.json"), j.dump(2) + "\n");  // last: it describes the rest
+  write_file_atomically(out_file(c.out_dir, "summary.json"), summary_text);  // last: it describes the rest
   finish_output_directory(out);
   if (!c.quiet) {
     const Summary& s = r.summary;
@@ -161,14 +180,15 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
   });
   progress.done();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json j = png_experiment_json(cfg, r);
+  j["provenance"] = provenance_json(record.files(), cmdline);
+  const std::string result_text = j.dump(2) + "\n";  // before any file: nothing half written if it fails
   write_file_atomically(out_file(c.out_dir, "history.csv"), igpso_history_csv(r.igpso));
   write_file_atomically(out_file(c.out_dir, "population.csv"), igpso_population_csv(r.igpso));
   write_file_atomically(out_file(c.out_dir, "png_trace.csv"), trace_csv(r.png_trace.trace, trace_every));
   write_file_atomically(out_file(c.out_dir, "cc_trace.csv"), trace_csv(r.cc_trace.trace, trace_every));
   if (r.imposed) write_file_atomically(out_file(c.out_dir, "imposed_trace.csv"), trace_csv(r.imposed_trace.trace, trace_every));
-  nlohmann::json j = png_experiment_json(cfg, r);
-  j["provenance"] = provenance_json(record.files(), cmdline);
-  write_file_atomically(out_file(c.out_dir, "result.json"), j.dump(2) + "\n");  // last
+  write_file_atomically(out_file(c.out_dir, "result.json"), result_text);  // last
   finish_output_directory(out);
   if (!c.quiet) {
     const auto& o = r.optimum;
@@ -215,23 +235,6 @@ int baselines(const std::string& config_path, const Common& c, int seeds, const 
   }
   return 0;
 }
-
-// Figures, report.md, `plot` and `compare` are drawn by the Python package (Debian's python3).
-int run_python(const std::string& module_args, bool quiet, const std::string& what) {
-  const char* env = std::getenv("PGACCS_PYTHON_DIR");
-  const std::string py_dir = env ? env : python_package_dir();
-  const std::string cmd =
-      fmt::format("PYTHONPATH='{}' /usr/bin/python3 -m {}{}", py_dir, module_args, quiet ? " > /dev/null" : "");
-  const int status = std::system(cmd.c_str());
-  if (status != 0) {
-    fmt::print(stderr, "error: {} failed ({}). Needs Debian's python3-matplotlib and python3-numpy (bash tools/deps.sh)\n",
-               what, cmd);
-    return 1;
-  }
-  return 0;
-}
-
-std::string shell_quoted(const std::string& s) { return "'" + s + "'"; }
 
 int maneuvers(const std::string& dir, const Common& c, const std::string& cmdline) {
   const std::vector<std::string> files = maneuver_files(dir);
@@ -288,30 +291,19 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
   return r.passed() ? 0 : 1;
 }
 
-int sweep(const std::string& path, const Common& c, int threads, const std::string& scheduler, int batch) {
+int sweep(const std::string& path, const Common& c, int threads, const std::optional<std::string>& scheduler, int batch) {
   const SweepSpec spec = load_sweep_file(path);
   (void)sweep_points(spec);
-  if (!scheduler.empty()) {
+  if (scheduler) {
     // On a Dask cluster: the Python package drives it (the same points, the same table).
-    return run_python(fmt::format("pgaccs.sweep_runner {} --out {} --scheduler {} --batch {}{}{}", shell_quoted(path), shell_quoted(c.out_dir),
-                                  shell_quoted(scheduler), batch, c.force ? " --force" : "", c.quiet ? " --quiet" : ""),
-                      false, "the Dask sweep");
+    // Options as --key=value and the file after "--": no name, even one starting with '-', is an option.
+    std::vector<std::string> args{"--out=" + c.out_dir, "--scheduler=" + *scheduler, "--batch=" + std::to_string(batch)};
+    if (c.force) args.emplace_back("--force");
+    if (c.quiet) args.emplace_back("--quiet");
+    args.insert(args.end(), {"--", path});
+    return run_python_module("pgaccs.sweep_runner", args, false);
   }
-  std::error_code ec;
-  if (c.force) {
-    fs::remove_all(fs::path(c.out_dir) / "points", ec);  // start over
-  } else if (std::ifstream meta(out_file(c.out_dir, "sweep.json")); meta) {
-    // The same sweep again (finished or not): its points are kept and its table is rebuilt.
-    nlohmann::json j;
-    try {
-      meta >> j;
-    } catch (const std::exception&) {
-    }
-    if (j.value("identity", "") == spec.identity) {
-      for (const char* f : {".pgaccs-outputs", "results.csv", "sweep.json"}) fs::remove(fs::path(c.out_dir) / f, ec);
-    }
-  }
-  const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
+  const OutputDirectory out = prepare_sweep_directory(spec, c.out_dir, c.force);
   Progress progress(c.quiet);
   SweepOptions o;
   o.out_dir = c.out_dir;
@@ -351,7 +343,7 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
   (void)reproduce_paper(o);
   if (!no_report) {
     o.progress("figures and report");
-    if (const int rc = run_python("pgaccs.report " + shell_quoted(c.out_dir), c.quiet, "drawing the report"); rc != 0) return rc;
+    if (const int rc = run_python_module("pgaccs.report", {"--", c.out_dir}, c.quiet); rc != 0) return rc;
   }
   finish_output_directory(out);
   if (!c.quiet && no_report) fmt::print("summary: {}\n", out_file(c.out_dir, "summary.json"));
@@ -463,7 +455,8 @@ int main(int argc, char** argv) {
   auto* sw = app.add_subcommand("sweep", "run a sweep file: a base scenario or optimisation over axes of any of its keys");
   sw->add_option("sweep", sweep_path, "sweep TOML file (docs/sweep-format.md)")->required();
   sw->add_option("--threads", sweep_threads, "threads (0: all cores)")->check(integer_in(0, 4096))->capture_default_str();
-  sw->add_option("--scheduler", scheduler, "run on a Dask cluster at this address (tcp://HOST:PORT)");
+  auto* sw_scheduler = sw->add_option("--scheduler", scheduler, "run on a Dask cluster at this address (tcp://HOST:PORT)")
+                           ->check(dask_address());
   sw->add_option("--batch", sweep_batch, "points per Dask task")->check(integer_in(1, 100000))->capture_default_str();
   add_common(sw, sw_c, "out/sweep");
 
@@ -526,16 +519,19 @@ int main(int argc, char** argv) {
     if (*repro) return reproduce(repro_c, repro_seeds, repro_pagmo_seeds, repro_no_report, repro_quick);
     if (*man) return maneuvers(man_dir, man_c, cmdline);
     if (*valc) return validate(val_reference, val, val_c, cmdline);
-    if (*sw) return sweep(sweep_path, sw_c, sweep_threads, scheduler, sweep_batch);
+    if (*sw) return sweep(sweep_path, sw_c, sweep_threads, sw_scheduler->count() ? std::optional(scheduler) : std::nullopt, sweep_batch);
     if (*plot) {
       const std::string out_dir = plot_c.out_dir.empty() ? out_file(plot_dir, "figures") : plot_c.out_dir;
-      return run_python(fmt::format("pgaccs.cli plot {} --out {}{}", shell_quoted(plot_dir), shell_quoted(out_dir), plot_c.force ? " --force" : ""),
-                        plot_c.quiet, "plotting");
+      std::vector<std::string> args{"plot", "--out=" + out_dir};
+      if (plot_c.force) args.emplace_back("--force");
+      args.insert(args.end(), {"--", plot_dir});
+      return run_python_module("pgaccs.cli", args, plot_c.quiet);
     }
     if (*cmp) {
-      return run_python(fmt::format("pgaccs.cli compare {} {} --out {}{}", shell_quoted(cmp_a), shell_quoted(cmp_b), shell_quoted(cmp_c.out_dir),
-                                    cmp_c.force ? " --force" : ""),
-                        cmp_c.quiet, "comparing");
+      std::vector<std::string> args{"compare", "--out=" + cmp_c.out_dir};
+      if (cmp_c.force) args.emplace_back("--force");
+      args.insert(args.end(), {"--", cmp_a, cmp_b});
+      return run_python_module("pgaccs.cli", args, cmp_c.quiet);
     }
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

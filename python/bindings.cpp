@@ -141,13 +141,9 @@ PYBIND11_MODULE(_pgaccs, m) {
             return 0;
           });
         });
-  m.def("_prepare_output", [](const std::string& dir, bool force) {
+  m.def("_prepare_sweep_output", [](const SweepSpec& s, const std::string& dir, bool force) {
           guarded([&] {
-            if (force) {
-              std::error_code ec;
-              std::filesystem::remove_all(std::filesystem::path(dir) / "points", ec);
-            }
-            (void)prepare_output_directory(dir, force);
+            (void)prepare_sweep_directory(s, dir, force);
             return 0;
           });
         });

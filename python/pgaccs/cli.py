@@ -13,27 +13,60 @@ import sys
 import numpy as np
 
 from . import plots, read_trace
+from ._errors import InputError, read_json, run_main, shown
+
+# The trace columns the figures draw.
+_COLUMNS = ("t_s", "v_kmh", "lead_detected", "lead_v_kmh", "gap_m", "soc", "motor_torque_Nm", "battery_power_W",
+            "png_state")
 
 _FORCE_NOTE = "add --force to replace them, or choose another --out"
 
 
 def _prepare(out, force, names):
-    os.makedirs(out, exist_ok=True)
+    # Called only once the inputs are read: a bad run directory leaves nothing behind.
     earlier = [n for n in names if os.path.exists(os.path.join(out, n))]
     if earlier and not force:
-        raise ValueError(f"output directory {out}: holds earlier results ({earlier[0]}); {_FORCE_NOTE}")
+        raise InputError(f"output directory {shown(out)}: holds earlier results ({earlier[0]}); {_FORCE_NOTE}")
+    os.makedirs(out, exist_ok=True)
 
 
 def _load_run(d):
+    """A run directory (`pgaccs run`/`cycle`: trace.csv, summary.json) or an optimisation one
+    (`pgaccs optimize`: png_trace.csv, cc_trace.csv, result.json): [(trace, label)], summary."""
+    if not os.path.isdir(d):
+        raise InputError(f"{shown(d)}: not a directory")
+    if os.path.exists(os.path.join(d, "result.json")) and os.path.exists(os.path.join(d, "png_trace.csv")):
+        result = read_json(os.path.join(d, "result.json"), "an optimisation result")
+        name = result.get("name") or os.path.basename(os.path.normpath(d))
+        traces = [(_read_trace(os.path.join(d, "png_trace.csv")), f"{name}: PnG")]
+        if os.path.exists(os.path.join(d, "cc_trace.csv")):
+            traces.append((_read_trace(os.path.join(d, "cc_trace.csv")), f"{name}: CC"))
+        return traces, result
     trace_path, summary_path = os.path.join(d, "trace.csv"), os.path.join(d, "summary.json")
     if not os.path.exists(trace_path):
-        raise ValueError(f"{d}: no trace.csv (run it without --no-trace)")
-    summary = json.load(open(summary_path)) if os.path.exists(summary_path) else {}
-    return read_trace(trace_path), summary
+        raise InputError(f"{shown(d)}: no trace.csv (a run written with --no-trace, or not a pgaccs run, "
+                         "optimisation or cycle directory)")
+    summary = read_json(summary_path, "a pgaccs summary") if os.path.exists(summary_path) else {}
+    if not isinstance(summary, dict):
+        raise InputError(f"{shown(summary_path)}: not a pgaccs summary (a JSON object)")
+    return [(_read_trace(trace_path), _label(d, summary))], summary
+
+
+def _read_trace(path):
+    try:
+        trace = read_trace(path)
+    except (ValueError, IndexError) as e:
+        raise InputError(f"{shown(path)}: not a pgaccs trace ({e})") from None
+    missing = [c for c in _COLUMNS if c not in trace]
+    if missing:
+        raise InputError(f"{shown(path)}: not a pgaccs trace (no column {missing[0]})")
+    return trace
 
 
 def _label(d, summary):
-    return summary.get("scenario", {}).get("name") or os.path.basename(os.path.normpath(d))
+    scenario = summary.get("scenario")
+    name = scenario.get("name") if isinstance(scenario, dict) else None
+    return shown(name or os.path.basename(os.path.normpath(d)))
 
 
 def _panels(ax_rows, trace, label, style="-"):
@@ -54,7 +87,7 @@ def _figure(traces):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(6, 1, figsize=(8, 12), sharex=True)
-    for (trace, label), style in zip(traces, ["-", "--"]):
+    for (trace, label), style in zip(traces, ["-", "--", "-.", ":"]):
         _panels(ax, trace, label, style)
     for a, y in zip(ax, ["speed (km/h)", "gap (m)", "SOC", "motor torque (N m)", "battery power (kW)", "PnG (1 glide)"]):
         a.set_ylabel(y)
@@ -67,9 +100,10 @@ def _figure(traces):
 
 
 def plot(run_dir, out, force=False):
+    """Draws a run (or an optimisation's PnG and CC traces) into out/run.png and out/run.svg."""
+    traces, summary = _load_run(run_dir)
     _prepare(out, force, ["run.png", "run.svg"])
-    trace, summary = _load_run(run_dir)
-    fig = _figure([(trace, _label(run_dir, summary))])
+    fig = _figure(traces)
     fig.suptitle(_label(run_dir, summary))
     plots.save(fig, os.path.join(out, "run"))
     return os.path.join(out, "run.png")
@@ -89,8 +123,11 @@ def _scalars(d, prefix=""):
 
 
 def compare(dir_a, dir_b, out, force=False):
+    """Compares two runs (or optimisations, by their PnG trace): out/comparison.csv (every number
+    of the two summaries, B - A and percent) and overlaid traces; returns the table's rows."""
+    (traces_a, sa), (traces_b, sb) = _load_run(dir_a), _load_run(dir_b)
+    (ta, label_a), (tb, label_b) = traces_a[0], traces_b[0]
     _prepare(out, force, ["comparison.csv", "comparison.png", "comparison.svg"])
-    (ta, sa), (tb, sb) = _load_run(dir_a), _load_run(dir_b)
     a, b = _scalars(sa), _scalars(sb)
     rows = []
     for k in sorted(set(a) | set(b)):
@@ -106,7 +143,7 @@ def compare(dir_a, dir_b, out, force=False):
         for r in rows:
             w.writerow(["" if x is None else x for x in r])
     os.replace(tmp, path)
-    fig = _figure([(ta, "A: " + _label(dir_a, sa)), (tb, "B: " + _label(dir_b, sb))])
+    fig = _figure([(ta, "A: " + label_a), (tb, "B: " + label_b)])
     plots.save(fig, os.path.join(out, "comparison"))
     return rows
 
@@ -124,24 +161,20 @@ def main(argv=None):
     pc.add_argument("--out", required=True)
     pc.add_argument("--force", action="store_true")
     a = p.parse_args(argv)
-    try:
-        if a.command == "plot":
-            print(f"wrote {plot(a.run, a.out, a.force)}")
-        else:
-            rows = compare(a.run_a, a.run_b, a.out, a.force)
-            key = {"soc_cost", "battery_Wh_per_km", "wall_Wh_per_km", "distance_m", "duration_s", "min_gap_m",
-                   "energy_balance_residual"}
-            print(f"{'figure':28} {'A':>14} {'B':>14} {'B - A':>14}")
-            for k, va, vb, d, _ in rows:
-                if k in key:
-                    fmt = lambda x: "-" if x is None else f"{x:.6g}"  # noqa: E731
-                    print(f"{k:28} {fmt(va):>14} {fmt(vb):>14} {fmt(d):>14}")
-            print(f"wrote {os.path.join(a.out, 'comparison.csv')}")
-    except ValueError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    if a.command == "plot":
+        print(f"wrote {shown(plot(a.run, a.out, a.force))}")
+    else:
+        rows = compare(a.run_a, a.run_b, a.out, a.force)
+        key = {"soc_cost", "battery_Wh_per_km", "wall_Wh_per_km", "distance_m", "duration_s", "min_gap_m",
+               "energy_balance_residual"}
+        print(f"{'figure':28} {'A':>14} {'B':>14} {'B - A':>14}")
+        for k, va, vb, d, _ in rows:
+            if k.rsplit(".", 1)[-1] in key:
+                fmt = lambda x: "-" if x is None else f"{x:.6g}"  # noqa: E731
+                print(f"{k:28} {fmt(va):>14} {fmt(vb):>14} {fmt(d):>14}")
+        print(f"wrote {shown(os.path.join(a.out, 'comparison.csv'))}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main))

@@ -6,12 +6,14 @@ Every number in the report comes from summary.json (or the traces); the paper's 
 paper's, quoted. Written atomically.
 """
 
+import argparse
 import csv
 import json
 import os
 import sys
 
 from . import plots, read_trace
+from ._errors import InputError, read_json, run_main, shown
 
 # The paper's reported values (Sec. VI), as printed.
 PAPER = {
@@ -348,19 +350,18 @@ def write_report(out, figs):
     _write_atomically(os.path.join(out, "report.md"), "\n".join(L) + "\n")
 
 
-def main(argv):
-    if len(argv) != 2:
-        print("usage: python3 -m pgaccs.report OUT_DIR", file=sys.stderr)
-        return 2
-    out = argv[1]
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python3 -m pgaccs.report", description="figures and report.md of a reproduce run")
+    p.add_argument("out", help="a `pgaccs reproduce` output directory")
+    out = p.parse_args(argv).out
     if not os.path.exists(os.path.join(out, "summary.json")):
-        print(f"error: {out}/summary.json not found: run `pgaccs reproduce --out {out}` first", file=sys.stderr)
-        return 2
+        raise InputError(f"{shown(os.path.join(out, 'summary.json'))}: not found: run `pgaccs reproduce --out DIR` first")
+    read_json(os.path.join(out, "summary.json"), "a pgaccs reproduce summary")  # named if corrupt
     figs = draw_figures(out)
     write_report(out, figs)
-    print(f"report: {os.path.join(out, 'report.md')} ({len(figs)} figures in {os.path.join(out, 'figures')})")
+    print(f"report: {shown(os.path.join(out, 'report.md'))} ({len(figs)} figures in {shown(os.path.join(out, 'figures'))})")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv))
+    sys.exit(run_main(main))

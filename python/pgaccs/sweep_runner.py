@@ -17,11 +17,12 @@ the points it ran in DIR/points, and the client builds the table from them.
 """
 
 import argparse
-import json
 import os
+import re
 import sys
 
 from . import _pgaccs
+from ._errors import InputError, run_main, shown
 
 
 _SPECS = {}  # on a worker: each sweep file loaded once
@@ -44,7 +45,7 @@ def run_sweep(spec_path, out, client=None, batch=32, force=False, threads=0, pro
     """Runs the sweep file `spec_path` into `out`; returns results.csv as a DataFrame (pandas) or its path."""
     spec_path = os.path.abspath(spec_path)
     spec = _pgaccs._load_sweep(spec_path)
-    _pgaccs._prepare_output(out, force)
+    _pgaccs._prepare_sweep_output(spec, out, force)
     if client is not None:
         pending = _pgaccs._sweep_pending(spec, out)
         batches = [pending[i:i + batch] for i in range(0, len(pending), batch)]
@@ -69,6 +70,25 @@ def run_sweep(spec_path, out, client=None, batch=32, force=False, threads=0, pro
     return pd.read_csv(table)
 
 
+_SCHEDULER = re.compile(r"^(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):([0-9]{1,5})$")
+CONNECT_TIMEOUT_S = 10
+
+
+def connect(address, timeout_s=CONNECT_TIMEOUT_S):
+    """A dask.distributed Client at `address` (tcp://HOST:PORT); an address that is malformed or
+    where no scheduler answers within `timeout_s` is an InputError naming it."""
+    m = _SCHEDULER.match(address or "")
+    if not m or not 1 <= int(m.group(3)) <= 65535:
+        raise InputError(f"--scheduler '{address}' must be a Dask scheduler address tcp://HOST:PORT (port 1-65535)")
+    from dask.distributed import Client
+
+    try:
+        return Client(address, timeout=f"{timeout_s}s")
+    except (OSError, TimeoutError) as e:
+        reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise InputError(f"--scheduler {address}: no Dask scheduler answered within {timeout_s} s ({reason})") from None
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python3 -m pgaccs.sweep_runner", description="run a pgaccs sweep file, locally or on Dask")
     p.add_argument("sweep")
@@ -79,14 +99,10 @@ def main(argv=None):
     p.add_argument("--quiet", action="store_true")
     a = p.parse_args(argv)
     if a.batch < 1:
-        print(f"error: --batch {a.batch} must be >= 1", file=sys.stderr)
-        return 2
-    client = None
+        raise InputError(f"--batch {a.batch} must be >= 1")
+    _pgaccs._load_sweep(os.path.abspath(a.sweep))  # the file first: nothing is started for a bad one
+    client = connect(a.scheduler) if a.scheduler is not None else None
     try:
-        if a.scheduler:
-            from dask.distributed import Client
-
-            client = Client(a.scheduler, timeout="20s")
         last = [0]
 
         def progress(done, total):
@@ -95,16 +111,13 @@ def main(argv=None):
                 print(f"{done} of {total} points", file=sys.stderr, flush=True)
 
         run_sweep(a.sweep, a.out, client=client, batch=a.batch, force=a.force, progress=progress)
-    except ValueError as e:  # bad input, as the C++ core reports it
-        print(f"error: {e}", file=sys.stderr)
-        return 2
     finally:
         if client is not None:
             client.close()
     if not a.quiet:
-        print(f"wrote {os.path.join(a.out, 'results.csv')}")
+        print(f"wrote {shown(os.path.join(a.out, 'results.csv'))}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main))

@@ -217,19 +217,37 @@ std::string sweep_results_csv(const SweepSpec& s, const std::vector<nlohmann::js
 
 namespace {
 
-// A kept point's row, or null when it is not there (or unreadable: then it runs again).
+// A JSON file the sweep kept; a corrupt one is refused by name (results are never rebuilt from
+// a file that is not what the sweep wrote).
+nlohmann::json read_kept_json(const std::string& f, const char* what) {
+  std::ifstream in(f, std::ios::binary);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    j = nullptr;
+  }
+  if (!j.is_object()) {
+    throw InputError(fmt::format("{}: not {} (corrupt or not written by pgaccs); delete it, or add --force to start "
+                                 "the sweep over", f, what));
+  }
+  return j;
+}
+
+// A kept point's row, or null when it is not there.
 nlohmann::json kept_row(const SweepSpec& s, const std::string& dir, int index) {
   const std::string f = point_file(dir, index);
   std::error_code ec;
   if (!fs::exists(f, ec)) return nullptr;
-  nlohmann::json kept;
-  try {
-    std::ifstream in(f);
-    kept = nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
+  const nlohmann::json kept = read_kept_json(f, "a pgaccs sweep point");
+  const auto identity = kept.find("identity");
+  if (identity == kept.end() || !identity->is_string() || !kept.contains("row") || !kept["row"].is_object() ||
+      !kept["row"].contains("point") || !kept["row"]["point"].is_number_integer() || !kept["row"].contains("values") ||
+      !kept["row"].contains("figures")) {
+    throw InputError(fmt::format("{}: not a pgaccs sweep point (no identity or row); delete it, or add --force to "
+                                 "start the sweep over", f));
   }
-  if (kept.value("identity", "") != s.identity) {
+  if (identity->get<std::string>() != s.identity) {
     throw InputError(fmt::format("output directory {}: holds points of another sweep ({}); add --force to start "
                                  "over, or choose another --out", dir, f));
   }
@@ -237,6 +255,21 @@ nlohmann::json kept_row(const SweepSpec& s, const std::string& dir, int index) {
 }
 
 }  // namespace
+
+OutputDirectory prepare_sweep_directory(const SweepSpec& s, const std::string& dir, bool force) {
+  std::error_code ec;
+  const fs::path meta = fs::path(dir) / "sweep.json";
+  if (force) {
+    fs::remove_all(fs::path(dir) / "points", ec);  // start over
+  } else if (fs::exists(meta, ec)) {
+    // The same sweep again (finished or not): its points are kept and its table is rebuilt.
+    const nlohmann::json j = read_kept_json(meta.string(), "a pgaccs sweep record");
+    if (j.value("identity", "") == s.identity) {
+      for (const char* f : {".pgaccs-outputs", "results.csv", "sweep.json"}) fs::remove(fs::path(dir) / f, ec);
+    }
+  }
+  return prepare_output_directory(dir, force);
+}
 
 void write_sweep_point(const SweepSpec& s, const std::string& out_dir, const nlohmann::json& row) {
   write_file_atomically(point_file(out_dir, row.at("point").get<int>()),

@@ -10,6 +10,7 @@
 #include "pgaccs/energy/cell_library.h"
 #include "pgaccs/io/csv_table.h"
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/provenance.h"
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/units.h"
 #include "toml_edit_impl.h"
@@ -655,7 +656,7 @@ LoadedScenario load_from_table(const toml::table& root, const std::string& file)
   LoadedScenario out;
   Scenario& s = out.scenario;
   TomlSection top(file, "", &root);
-  s.name = top.string("name", std::filesystem::path(file).stem().string());
+  s.name = escape_invalid_utf8(top.string("name", std::filesystem::path(file).stem().string()));
   top.string("description", "");
   top.accept("expect");  // the maneuver suite's expected outcome (read by `pgaccs maneuvers`)
 

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/optimize_file.h"
 #include "pgaccs/io/provenance.h"
+#include "pgaccs/io/scenario_file.h"
 #include "text_input.h"
 #include "toml_section.h"
 
@@ -34,6 +37,44 @@ nlohmann::json value_json(const toml::node& n, TomlSection& t, const std::string
     return s->get();
   }
   t.fail_item(key, item, "must be a number, a boolean or a string");
+}
+
+// The values of an axis that the check tries: every listed value, or a range's two ends.
+std::vector<nlohmann::json> probe_values(const SweepAxis& a) {
+  if (!a.is_range()) return a.values;
+  if (a.integer) return {static_cast<long long>(std::ceil(a.lo)), static_cast<long long>(std::floor(a.hi))};
+  return {a.lo, a.hi};
+}
+
+nlohmann::json axis_overrides(const SweepSpec& s, std::size_t axis, const nlohmann::json& value) {
+  nlohmann::json o = nlohmann::json::object();
+  for (std::size_t a = 0; a < s.axes.size(); ++a) {
+    const nlohmann::json v = a == axis ? value : probe_values(s.axes[a]).front();
+    o[s.axes[a].key] = v;
+    for (const std::string& k : s.axes[a].also) o[k] = v;
+  }
+  return o;
+}
+
+// Every axis value against the base, before any point runs: an unknown key or a refused value is
+// the sweep file's error, not a table of error rows.
+void check_axes_against_base(const SweepSpec& s) {
+  (void)parse_toml_text(s.base_text, s.base_path);  // a syntax error names the base's own line
+  for (std::size_t a = 0; a < s.axes.size(); ++a) {
+    for (const nlohmann::json& v : probe_values(s.axes[a])) {
+      try {
+        const nlohmann::json o = axis_overrides(s, a, v);
+        if (s.base_kind == SweepBase::Scenario) {
+          (void)load_scenario_with_overrides(s.base_text, s.base_path, o);
+        } else {
+          (void)load_optimize_text(s.base_text, s.base_path, o);
+        }
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: axis {} = {}: the base refuses it: {}", s.axes[a].where, s.axes[a].key,
+                                     v.dump(), e.what()));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -104,6 +145,7 @@ SweepSpec load_sweep_file(const std::string& path) {
       }
     }
     ax.key = keys.front();
+    ax.where = a.where(a.has("key") ? "key" : "keys");
     ax.also.assign(keys.begin() + 1, keys.end());
     const bool list = a.has("values"), range = a.has("range");
     if (list == range) a.fail(list ? "range" : "values", "give either values = [...] or range = [lo, hi]");
@@ -136,6 +178,7 @@ SweepSpec load_sweep_file(const std::string& path) {
     top.fail_table(fmt::format("has {:.3g} points, more than the {} a sweep may have", points, kMaxPoints));
   }
   top.finish();
+  check_axes_against_base(s);
   // The identity: this file and the base, byte for byte (a changed base is another sweep).
   s.identity = fmt::format("{}-{}", sha256_file_hex(path).substr(0, 16), sha256_file_hex(s.base_path).substr(0, 16));
   return s;

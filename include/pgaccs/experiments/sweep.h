@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/sweep_file.h"
 
 namespace pgaccs {
@@ -47,6 +48,12 @@ struct SweepOutcome {
 /// spec), then writes results.csv and sweep.json. @throws InputError when out_dir holds points
 /// of another spec
 SweepOutcome run_sweep(const SweepSpec& s, const SweepOptions& o);
+
+/// Makes `dir` ready for the sweep `s` before any point runs. The same sweep again (finished or
+/// interrupted) keeps its points and rebuilds its table; `force` starts over; a directory of
+/// another run is refused as prepare_output_directory refuses it.
+/// @throws InputError naming the directory, or a kept file (sweep.json, a point) that is corrupt
+OutputDirectory prepare_sweep_directory(const SweepSpec& s, const std::string& dir, bool force);
 
 /// Keeps a finished point's row in out_dir/points (atomically), where run_sweep finds it.
 void write_sweep_point(const SweepSpec& s, const std::string& out_dir, const nlohmann::json& row);

@@ -31,7 +31,11 @@ void note_input_file(const std::string& path);
 /// SHA-256 of a file's bytes, lower-case hex; empty when it cannot be read.
 [[nodiscard]] std::string sha256_file_hex(const std::string& path);
 
-/// {"pgaccs_version", "command_line", "inputs": [{"path", "sha256"}]}
+/// `text` with every byte that is not part of valid UTF-8 written as \xHH (a file name may be
+/// any bytes; JSON holds only UTF-8). Valid UTF-8 comes back unchanged.
+[[nodiscard]] std::string escape_invalid_utf8(const std::string& text);
+
+/// {"pgaccs_version", "command_line", "inputs": [{"path", "sha256"}]}; names escaped as above.
 [[nodiscard]] nlohmann::json provenance_json(const std::vector<std::string>& input_files, const std::string& command_line);
 
 }  // namespace pgaccs

@@ -19,6 +19,7 @@ struct SweepAxis {
   double lo = 0.0, hi = 0.0;          ///< ... or a range: `steps` values for a factorial, sampled otherwise
   int steps = 0;
   bool integer = false;               ///< a range of whole numbers (seeds, counts)
+  std::string where;                  ///< "sweep.toml:LINE" of the axis, for messages
   [[nodiscard]] bool is_range() const noexcept { return values.empty(); }
 };
 
@@ -38,7 +39,11 @@ struct SweepSpec {
   std::string identity;
 };
 
-/// @throws InputError naming file, line, key and value
+/// Reads a sweep file and checks it against its base before any point runs: the base must parse,
+/// and the base with every value of each axis (the other axes at their first value; a range at
+/// its ends) must load. Points whose values are refused only in combination still become error
+/// rows of the table.
+/// @throws InputError naming file, line, key and value (the axis, and the base's own message)
 [[nodiscard]] SweepSpec load_sweep_file(const std::string& path);
 
 }  // namespace pgaccs
