@@ -30,6 +30,9 @@ find_package(TBB REQUIRED)      # the parallel loops (sweeps, optimiser batches)
 # the cost of a step). Only the step loop's sources get it: LTO over the JSON, pagmo and pybind11
 # code would double the build time for nothing.
 option(PGACCS_LTO "Link-time optimisation of the step loop in Release builds" ON)
+# Debian's toml++ is a shared library built without sanitizers or coverage: the fuzz and
+# sanitizer presets compile its parser from its headers instead, so that both reach it.
+option(PGACCS_TOML_HEADER_ONLY "Compile toml++ from its headers (instrumented with the rest)" OFF)
 include(CheckIPOSupported)
 check_ipo_supported(RESULT PGACCS_IPO_SUPPORTED OUTPUT PGACCS_IPO_MESSAGE)
 set(PGACCS_USE_LTO OFF)
@@ -67,7 +70,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(pgaccs_core PRIVATE -fno-semantic-interposition)
 endif()
 target_link_libraries(pgaccs_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
-                                  PRIVATE tomlplusplus::tomlplusplus Threads::Threads OpenSSL::Crypto TBB::tbb)
+                                  PRIVATE Threads::Threads OpenSSL::Crypto TBB::tbb)
+if(PGACCS_TOML_HEADER_ONLY)
+  get_target_property(PGACCS_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(pgaccs_core PRIVATE ${PGACCS_TOML_INCLUDE})
+  target_compile_definitions(pgaccs_core PRIVATE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(pgaccs_core PRIVATE tomlplusplus::tomlplusplus)
+endif()
 target_compile_definitions(pgaccs_core PRIVATE PGACCS_BUILD_MODULE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 
 # pagmo2's algorithms, loaded on first use (include/pgaccs/opt/pagmo_module.h).

@@ -20,6 +20,7 @@
 #include "pgaccs/experiments/sweep.h"
 #include "pgaccs/experiments/validation.h"
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/library.h"
 #include "pgaccs/io/optimize_file.h"
 #include "pgaccs/io/output.h"
 #include "pgaccs/io/paths.h"
@@ -260,8 +261,10 @@ int maneuvers(const std::string& dir, const Common& c, const std::string& cmdlin
   return failed == 0 ? 0 : 1;
 }
 
-// Exit 1 when a point misses its bound, so that CI can hold the library to it.
-int validate(const std::string& reference_path, const ValidationOptions& o, const Common& c, const std::string& cmdline) {
+// Exit 0 once reported; with --check, 1 when a point misses its bound (so that CI can hold the
+// library to it).
+int validate(const std::string& reference_path, const ValidationOptions& o, const Common& c, const std::string& cmdline,
+             bool check) {
   InputRecord record;
   const std::vector<ValidationReferencePoint> reference = load_validation_reference(reference_path);
   ValidationOptions checked = o;
@@ -288,7 +291,29 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
                r.mean_error_percent, r.mean_abs_error_percent, o.max_mean_abs_error_percent, r.max_abs_error_percent,
                o.max_error_percent, r.passed() ? "within the bounds" : "OUTSIDE the bounds", c.out_dir);
   }
-  return r.passed() ? 0 : 1;
+  return !check || r.passed() ? 0 : 1;
+}
+
+int list_vehicles() {
+  const std::vector<LibraryVehicle> vehicles = library_vehicles();
+  for (const LibraryVehicle& v : vehicles) {
+    fmt::print("{:28} {}\n", v.name, v.description);
+    if (!v.source.empty() && v.source != v.description) fmt::print("{:28} source: {}\n", "", v.source);
+  }
+  fmt::print("{} vehicles in {}/vehicles; use a name as --vehicle NAME or [vehicle] preset = \"NAME\"\n",
+             vehicles.size(), data_root());
+  return 0;
+}
+
+int list_cycles() {
+  const std::vector<BuiltinCycleInfo> cycles = builtin_cycles();
+  fmt::print("{:22} {:>8} {:>9}  {}\n", "cycle", "s", "km", "source");
+  for (const BuiltinCycleInfo& c : cycles) {
+    fmt::print("{:22} {:8.0f} {:9.3f}  {}{}\n", c.name, c.duration_s, c.distance_m / 1e3, c.source,
+               c.alias.empty() ? "" : fmt::format(" (also: {})", c.alias));
+  }
+  fmt::print("{} built-in cycles; use a name as pgaccs cycle NAME or [drive_cycle] builtin = \"NAME\"\n", cycles.size());
+  return 0;
 }
 
 int sweep(const std::string& path, const Common& c, int threads, const std::optional<std::string>& scheduler, int batch) {
@@ -350,8 +375,8 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
   return 0;
 }
 
-const std::vector<std::string> kCommands{"run",      "cycle",    "optimize", "baselines", "reproduce", "maneuvers",
-                                         "validate", "sweep",    "plot",     "compare"};
+const std::vector<std::string> kCommands{"run",   "cycle", "optimize", "baselines", "reproduce", "maneuvers", "validate",
+                                         "sweep", "plot",  "compare",  "vehicles",  "cycles"};
 
 }  // namespace
 
@@ -371,14 +396,14 @@ int main(int argc, char** argv) {
 
   Common cyc_c;
   TraceOptions cyc_t;
-  std::string cycle_name, vehicle_file, brakes;
+  std::string cycle_name, vehicle_name, brakes;
   double dt_s = 0.01, soc = 0.9;
   CycleDriverParams driver;
   auto* cyc = app.add_subcommand("cycle", "drive a cycle (a built-in one or a CSV of time_s,speed_kmh)");
   cyc->add_option("cycle", cycle_name, "built-in cycle name (" + fmt::format("{}", fmt::join(builtin_cycle_names(), ", ")) +
                                            ") or CSV file")
       ->required();
-  cyc->add_option("--vehicle", vehicle_file, "vehicle TOML file (default: the paper's D-class sedan)");
+  cyc->add_option("--vehicle", vehicle_name, "vehicle TOML file or library name (pgaccs vehicles; default: the paper's D-class sedan)");
   cyc->add_option("--brakes", brakes, "brake strategy")->check(CLI::IsMember({"regen_first", "hydraulic_only"}));
   cyc->add_option("--dt", dt_s, "time step, s")->check(finite_in(1e-4, 1.0))->capture_default_str();
   cyc->add_option("--soc", soc, "initial SOC")->check(finite_in(0.0, 1.0))->capture_default_str();
@@ -447,7 +472,12 @@ int main(int argc, char** argv) {
       ->check(finite_in(0.0, 100.0))
       ->capture_default_str();
   valc->add_option("--dt", val.dt_s, "time step, s")->check(finite_in(1e-4, 1.0))->capture_default_str();
+  bool val_check = false;
+  valc->add_flag("--check", val_check, "exit 1 when a point misses --max-error or the mean misses --max-mean-abs-error");
   add_common(valc, val_c, "out/validate");
+
+  auto* vehicles_cmd = app.add_subcommand("vehicles", "list the vehicle library (names for --vehicle and preset) with sources");
+  auto* cycles_cmd = app.add_subcommand("cycles", "list the built-in drive cycles with duration, distance and source");
 
   Common sw_c;
   std::string sweep_path, scheduler;
@@ -502,12 +532,14 @@ int main(int argc, char** argv) {
       InputRecord record;
       Scenario s;
       std::vector<std::string> warnings;
-      if (!vehicle_file.empty()) s.vehicle = load_vehicle_file(vehicle_file, &warnings);
+      if (!vehicle_name.empty()) s.vehicle = load_vehicle_file(pgaccs::vehicle_file(vehicle_name), &warnings);
       for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
       if (brakes == "hydraulic_only") s.vehicle.brakes.strategy = BrakeStrategy::HydraulicOnly;
       if (brakes == "regen_first") s.vehicle.brakes.strategy = BrakeStrategy::RegenFirst;
       s.cycle = fs::exists(cycle_name) ? load_cycle_csv(cycle_name) : builtin_cycle(cycle_name);
       s.name = s.cycle->name;
+      s.road.x_m = s.cycle->grade_x_m;  // a cycle file's grade column, if it has one
+      s.road.grade = s.cycle->grade;
       s.dt_s = dt_s;
       s.initial_soc = soc;
       s.controller.set_speed_mps = 200.0 / 3.6;
@@ -518,7 +550,9 @@ int main(int argc, char** argv) {
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
     if (*repro) return reproduce(repro_c, repro_seeds, repro_pagmo_seeds, repro_no_report, repro_quick);
     if (*man) return maneuvers(man_dir, man_c, cmdline);
-    if (*valc) return validate(val_reference, val, val_c, cmdline);
+    if (*valc) return validate(val_reference, val, val_c, cmdline, val_check);
+    if (*vehicles_cmd) return list_vehicles();
+    if (*cycles_cmd) return list_cycles();
     if (*sw) return sweep(sweep_path, sw_c, sweep_threads, sw_scheduler->count() ? std::optional(scheduler) : std::nullopt, sweep_batch);
     if (*plot) {
       const std::string out_dir = plot_c.out_dir.empty() ? out_file(plot_dir, "figures") : plot_c.out_dir;

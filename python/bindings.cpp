@@ -64,6 +64,16 @@ py::dict trace_dict(const std::vector<TraceRow>& t) {
   d["lead_v_kmh"] = column(t, [](const TraceRow& r) { return mps_to_kmh(r.lead_v_mps); });
   d["gap_m"] = column(t, [](const TraceRow& r) { return r.gap_m; });
   d["desired_gap_m"] = column(t, [](const TraceRow& r) { return r.desired_gap_m; });
+  d["needed_decel_mps2"] = column(t, [](const TraceRow& r) { return r.needed_decel_mps2; });
+  d["accel_min_mps2"] = column(t, [](const TraceRow& r) { return r.accel_min_mps2; });
+  d["accel_max_mps2"] = column(t, [](const TraceRow& r) { return r.accel_max_mps2; });
+  d["warning"] = column(t, [](const TraceRow& r) { return r.warning; });
+  d["driver_state"] = column(t, [](const TraceRow& r) { return r.driver_state; });
+  d["aeb_stage"] = column(t, [](const TraceRow& r) { return r.aeb_stage; });
+  d["accel_saturated"] = column(t, [](const TraceRow& r) { return r.accel_saturated; });
+  d["torque_limited"] = column(t, [](const TraceRow& r) { return r.torque_limited; });
+  d["battery_limited"] = column(t, [](const TraceRow& r) { return r.battery_limited; });
+  d["hydraulic_saturated"] = column(t, [](const TraceRow& r) { return r.hydraulic_saturated; });
   return d;
 }
 
@@ -96,6 +106,13 @@ PYBIND11_MODULE(_pgaccs, m) {
         });
   m.def("_json_as_toml", [](const std::string& j, const std::string& what) {
           return guarded([&] { return json_as_toml(nlohmann::json::parse(j), what); });
+        });
+  m.def("_trace_csv_header", [] {
+    const std::string csv = trace_csv({});
+    return csv.substr(0, csv.find('\n'));
+  });
+  m.def("_scenario_key_values", [](const std::string& text, const std::string& name, const std::string& base_dir) {
+          return guarded([&] { return scenario_key_values(text, name, base_dir).dump(); });
         });
   m.def("_load_scenario_text", [](const std::string& text, const std::string& name, const std::string& base_dir) {
           return guarded([&] { return load_scenario_text(text, name, base_dir).scenario; });

@@ -20,10 +20,10 @@ gtest_discover_tests(pgaccs_alloc_test)
 # held to it (5 % on each point, 3 % mean absolute error); the whole library is held to its
 # present misses, so that none grows unseen.
 add_test(NAME validate_goal_cars
-         COMMAND pgaccs validate --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_goal
+         COMMAND pgaccs validate --check --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_goal
                  --vehicle nissan_leaf_40kwh_2022 --vehicle ford_mach_e_rwd_2022 --vehicle mini_cooper_se_2022)
 add_test(NAME validate_whole_library
-         COMMAND pgaccs validate --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_all
+         COMMAND pgaccs validate --check --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_all
                  --max-error 12 --max-mean-abs-error 4.5)
 
 # SIGKILL at random moments leaves nothing or complete files (tests/kill/kill_test.py).

@@ -59,8 +59,12 @@ class _Table:
         object.__setattr__(self, "_prefix", prefix)
 
     def __getattr__(self, name):
-        value = self._scenario.get(f"{self._prefix}.{name}")
-        return _Table(self._scenario, f"{self._prefix}.{name}") if value is None or isinstance(value, dict) else value
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return self._scenario._attribute(f"{self._prefix}.{name}")
+
+    def __repr__(self):
+        return f"<pgaccs.Scenario table {self._prefix}>"
 
     def __setattr__(self, name, value):
         self._scenario[f"{self._prefix}.{name}"] = value
@@ -86,6 +90,7 @@ class Scenario:
         return json.loads(_pgaccs._toml_as_json(self._text, self._name))
 
     def get(self, key: str, default=None):
+        """The value the text sets at `key` (a dotted path), else `default`; value() gives defaults too."""
         node = self.as_dict()
         for part in key.split("."):
             if not isinstance(node, dict) or part not in node:
@@ -94,10 +99,35 @@ class Scenario:
         return node
 
     def __getitem__(self, key: str):
+        """The value at `key`: the one set, else the default the loader uses (SI units as the key's name says)."""
+        return self.value(key)
+
+    def value(self, key: str):
+        """The value the simulation uses at `key`: set in the text, or its default (or the vehicle
+        file's). Units are in the key's name (`_kg`, `_kmh`, `_mps2`, ...). KeyError for a key the
+        format does not have."""
         value = self.get(key, _MISSING)
-        if value is _MISSING:
-            raise KeyError(f"{key} is not set in this scenario (its default applies)")
-        return value
+        if value is not _MISSING:
+            return value
+        values = self.defaults()
+        if key in values:
+            return values[key]
+        raise KeyError(f"{key} is not a key of the scenario format (docs/scenario-format.md)")
+
+    def defaults(self) -> dict:
+        """Every key the loader reads for this scenario, with the value it uses ({"vehicle.mass_kg": 1458.0, ...})."""
+        return json.loads(_pgaccs._scenario_key_values(self._complete_text(), self._name, self._base_dir))
+
+    def _attribute(self, key):
+        value = self.get(key, _MISSING)
+        if value is not _MISSING and not isinstance(value, dict):
+            return value
+        values = self.defaults()
+        if key in values:
+            return values[key]
+        if value is not _MISSING or any(k.startswith(key + ".") for k in values):
+            return _Table(self, key)
+        raise AttributeError(f"{key} is not a key of the scenario format (docs/scenario-format.md)")
 
     def __setitem__(self, key: str, value):
         self.update({key: value})
@@ -108,6 +138,7 @@ class Scenario:
 
     def update(self, values: dict):
         """Sets several dotted keys at once (None removes a key: its default applies)."""
+        values = {k: _plain(v) for k, v in values.items()}
         for k, v in values.items():
             if isinstance(v, float) and not math.isfinite(v):
                 raise ValueError(f"{k} = {v} is not finite")
@@ -118,11 +149,16 @@ class Scenario:
     def _check(self, text):
         # The loader judges every value now; only a missing stop waits for run() (keys may come
         # in any order).
+        _pgaccs._load_scenario_text(self._complete_text(text), self._name, self._base_dir)
+
+    def _complete_text(self, text=None):
+        # The text with a stand-in stop when it has none yet (a scenario built up key by key).
+        text = self._text if text is None else text
         d = json.loads(_pgaccs._toml_as_json(text, self._name))
         sim = d.get("simulation", {})
         if "stop_time_s" not in sim and "stop_distance_m" not in sim and "drive_cycle" not in d:
             text = _pgaccs._toml_with_overrides(text, self._name, json.dumps({"simulation.stop_time_s": 1.0}))
-        _pgaccs._load_scenario_text(text, self._name, self._base_dir)
+        return text
 
     def __getattr__(self, name):
         if name.startswith("_"):
@@ -133,8 +169,7 @@ class Scenario:
             if value is None:
                 return getattr(self._core(), name) if hasattr(self._core(), name) else None
             return value
-        value = self.get(name)
-        return _Table(self, name) if value is None or isinstance(value, dict) else value
+        return self._attribute(name)
 
     def __setattr__(self, name, value):
         self.update({_LEGACY.get(name, name): value})
@@ -174,8 +209,22 @@ class Scenario:
 _MISSING = object()
 
 
+def _plain(v):
+    """A NumPy scalar or array (np.int64, np.float32, np.bool_, ndarray) as the Python value it holds."""
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    return v
+
+
 def load_scenario(path: str) -> Scenario:
-    """Reads a scenario file (raises ValueError naming file, line, key and value)."""
+    """Reads a scenario file (raises ValueError naming file, line, key and value). Every key has
+    its unit in its name (docs/scenario-format.md): `vehicle.mass_kg`, `start.speed_kmh`, ..."""
     with open(path, encoding="utf-8") as f:
         text = f.read()
     s = Scenario(text, os.path.basename(path), os.path.dirname(os.path.abspath(path)))
@@ -207,7 +256,13 @@ def to_dataframe(trace: Dict[str, np.ndarray]):
 
 
 def run(scenario: Union[str, Scenario], trace: bool = True, trace_every: int = 1) -> Result:
-    """Runs a scenario (a Scenario, or the path of a scenario file) to its stop condition."""
+    """Runs a scenario (a Scenario, or the path of a scenario file) to its stop condition.
+
+    Returns a Result: `trace` maps the columns of the CLI's trace.csv (docs/outputs.md) to NumPy
+    arrays, one row per `trace_every` steps, units in each name (t_s in s, v_kmh in km/h,
+    accel_mps2 in m/s^2, motor_torque_Nm in N m, battery_power_W in W, soc as a fraction); `mode`
+    and `action` are strings. `summary` is summary.json as a dict (its keys carry their units too).
+    `trace=False` keeps only the summary (faster)."""
     if isinstance(scenario, str):
         scenario = load_scenario(scenario)
     if not isinstance(trace_every, int) or trace_every < 1:
@@ -221,7 +276,9 @@ def run(scenario: Union[str, Scenario], trace: bool = True, trace_every: int = 1
 
 
 def png_fitness(trip: Union[str, Scenario], objective: str = "trip_soc_cost") -> Fitness:
-    """The PnG fitness over [a_x1, a_x2] for a trip scenario (cruise 'png', stop distance)."""
+    """The PnG fitness over [a_x1, a_x2] (pulse and glide accelerations, m/s^2) for a trip scenario
+    (cruise 'png', a stop distance): the trip's SOC cost (a fraction of capacity) for
+    objective="trip_soc_cost", or the cycle-average SOC cost for "cycle_average_soc_cost"."""
     if isinstance(trip, str):
         trip = load_scenario(trip)
     return _pgaccs.png_fitness(_core(trip), objective)
@@ -255,7 +312,8 @@ def igpso(fitness: Union[Fitness, Callable[[Sequence[float]], float]], lower: Se
 
 
 def optimize_png(config: str) -> dict:
-    """Runs a PnG optimisation file (experiments/*.toml): the content of result.json."""
+    """Runs a PnG optimisation file (experiments/*.toml, docs/optimize-format.md): the content of
+    result.json as a dict (accelerations in m/s^2, SOC costs as fractions, savings in %)."""
     return json.loads(_pgaccs._optimize_png(config))
 
 
@@ -269,7 +327,8 @@ def sweep(spec: str, out: str, client=None, batch: int = 32, force: bool = False
 
 
 def read_trace(path: str) -> Dict[str, np.ndarray]:
-    """Reads a trace.csv written by the CLI into arrays (mode and action as strings)."""
+    """Reads a trace.csv written by the CLI into arrays (mode and action as strings); the units
+    are in the column names (docs/outputs.md): t_s in s, v_kmh in km/h, gap_m in m, ..."""
     with open(path) as f:
         header = f.readline().strip().split(",")
     text_columns = {"mode", "action"}

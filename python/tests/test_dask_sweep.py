@@ -99,3 +99,25 @@ def test_dask_sweep_with_a_killed_worker_equals_the_local_table(tmp_path, cluste
     subprocess.run([CLI, "sweep", str(spec), "--out", str(tmp_path / "cli"), "--scheduler", address, "--batch", "4", "-q"],
                    check=True, timeout=300)
     assert (tmp_path / "cli" / "results.csv").read_bytes() == (tmp_path / "local" / "results.csv").read_bytes()
+    # Twice, as the docs say a sweep re-runs: the kept points and the same table, exit 0.
+    subprocess.run([CLI, "sweep", str(spec), "--out", str(tmp_path / "cli"), "--scheduler", address, "--batch", "4", "-q"],
+                   check=True, timeout=300)
+    assert (tmp_path / "cli" / "results.csv").read_bytes() == (tmp_path / "local" / "results.csv").read_bytes()
+
+
+def test_scheduler_addresses_are_checked_before_any_work(tmp_path):
+    spec = tmp_path / "sweep.toml"
+    base = tmp_path / "trip.toml"
+    base.write_text("[simulation]\nstop_time_s = 1\n")
+    spec.write_text(f'scenario = "{base}"\n[[axis]]\nkey = "vehicle.mass_kg"\nvalues = [1300]\n')
+    for address, message in (("", "not a Dask scheduler address"), ("localhost:8786", "not a Dask scheduler address"),
+                             ("tcp://127.0.0.1:99999", "not a Dask scheduler address"),
+                             (f"tcp://127.0.0.1:{free_port()}", "no Dask scheduler answered")):
+        out = tmp_path / "out"
+        t0 = time.time()
+        r = subprocess.run([CLI, "sweep", str(spec), "--out", str(out), "--scheduler", address], capture_output=True,
+                           text=True, timeout=60)
+        assert r.returncode == 2, (address, r.stderr)
+        assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert not out.exists(), address
+        assert time.time() - t0 < 20

@@ -210,3 +210,113 @@ def test_sampled_sweeps_are_deterministic(tmp_path, kind):
         assert strata == list(range(12))
     assert df is not None
 
+
+
+def test_a_python_sweep_runs_again_into_the_same_directory(tmp_path):
+    f = _sweep_file(tmp_path)
+    first = pgaccs.sweep(str(f), str(tmp_path / "py"))
+    table = (tmp_path / "py" / "results.csv").read_bytes()
+    again = pgaccs.sweep(str(f), str(tmp_path / "py"))
+    assert (tmp_path / "py" / "results.csv").read_bytes() == table and len(again) == len(first)
+
+
+def test_corrupt_kept_sweep_files_are_refused_by_name(tmp_path):
+    f = _sweep_file(tmp_path)
+    out = tmp_path / "s"
+    subprocess.run([CLI, "sweep", str(f), "--out", str(out), "-q"], check=True)
+    (out / "sweep.json").write_text("")
+    r = subprocess.run([CLI, "sweep", str(f), "--out", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 2 and "sweep.json: not a pgaccs sweep record" in r.stderr, r.stderr
+    subprocess.run([CLI, "sweep", str(f), "--out", str(out), "-q", "--force"], check=True)
+    (out / "points" / "0000003.json").write_text("[]")
+    r = subprocess.run([CLI, "sweep", str(f), "--out", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 2 and "0000003.json: not a pgaccs sweep point" in r.stderr, r.stderr
+    with pytest.raises(ValueError, match="0000003.json"):
+        pgaccs.sweep(str(f), str(out))
+
+
+def test_numpy_scalars_are_values_and_defaults_read_back():
+    s = pgaccs.load_scenario(scenario("c_png_trip"))
+    s["vehicle.mass_kg"] = np.int64(1600)
+    s.controller.pulse_glide.glide_accel_mps2 = np.float32(-0.25)
+    s["vehicle.brakes.regen_enabled"] = np.bool_(True) if "vehicle.brakes.regen_enabled" in s.defaults() else None
+    assert s["vehicle.mass_kg"] == 1600 and isinstance(s["vehicle.mass_kg"], int)
+    assert s.controller.pulse_glide.glide_accel_mps2 == pytest.approx(-0.25)
+    # Unset keys read back the default the simulation uses, by key or by attribute.
+    assert pgaccs.Scenario().value("vehicle.mass_kg") == 1458.0
+    assert pgaccs.Scenario().vehicle.mass_kg == 1458.0
+    assert s.vehicle.drag_coefficient == pytest.approx(0.33)
+    with pytest.raises(KeyError, match="vehicle.mas_kg"):
+        s["vehicle.mas_kg"]
+    with pytest.raises(AttributeError, match="vehicle.mas_kg"):
+        s.vehicle.mas_kg
+
+
+def test_run_gives_every_column_of_the_cli_trace():
+    header = pgaccs._pgaccs._trace_csv_header().split(",")
+    r = pgaccs.run(scenario("a2_cut_in"))
+    assert list(r.trace) == header
+
+
+def test_every_public_function_says_its_units():
+    for name in ("run", "load_scenario", "igpso", "png_fitness", "optimize_png", "sweep", "read_trace"):
+        doc = getattr(pgaccs, name).__doc__ or ""
+        assert len(doc) > 40, name
+    assert "_kg" in pgaccs.Scenario.value.__doc__ and "m/s^2" in pgaccs.png_fitness.__doc__
+    assert "units" in pgaccs.run.__doc__ and "units" in pgaccs.read_trace.__doc__
+
+
+HOSTILE = ["it's", "r'; touch PWNED; echo '", "$(touch PWNED)", "-dash", "é ü 雪", "a\"b`c`"]
+
+
+@pytest.mark.parametrize("name", HOSTILE)
+def test_hostile_folder_names_never_reach_a_shell(tmp_path, name):
+    run_dir = tmp_path / name
+    subprocess.run([CLI, "run", scenario("a2_cut_in"), "--out", str(run_dir), "-q", "--trace-every", "20"], check=True,
+                   cwd=tmp_path)
+    r = subprocess.run([CLI, "plot", str(run_dir)], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (run_dir / "figures" / "run.png").exists()
+    cmp = tmp_path / (name + "-cmp")
+    r = subprocess.run([CLI, "compare", str(run_dir), str(run_dir), "--out", str(cmp)], capture_output=True, text=True,
+                       cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (cmp / "comparison.csv").exists()
+    assert not (tmp_path / "PWNED").exists() and not os.path.exists("PWNED")
+
+
+def test_a_non_utf8_folder_plots_and_its_provenance_is_escaped(tmp_path):
+    d = os.path.join(os.fsencode(tmp_path), b"\xff\xfe")
+    subprocess.run([os.fsencode(CLI), b"run", os.fsencode(scenario("a2_cut_in")), b"--out", d, b"-q"], check=True)
+    summary = json.load(open(os.path.join(d, b"summary.json"), encoding="utf-8"))
+    assert "\\xFF\\xFE" in summary["provenance"]["command_line"]
+    r = subprocess.run([os.fsencode(CLI), b"plot", d], capture_output=True)
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(os.path.join(d, b"figures", b"run.png"))
+
+
+def test_plot_and_compare_errors_are_one_line_exit_two_and_write_nothing(tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    r = subprocess.run([CLI, "plot", str(empty)], capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.startswith("error: ") and len(r.stderr.splitlines()) == 1, r.stderr
+    assert not (empty / "figures").exists()
+    run_dir = tmp_path / "run"
+    subprocess.run([CLI, "run", scenario("a2_cut_in"), "--out", str(run_dir), "-q"], check=True)
+    (run_dir / "summary.json").write_text("{ not json")
+    r = subprocess.run([CLI, "plot", str(run_dir)], capture_output=True, text=True)
+    assert r.returncode == 2 and "summary.json" in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
+    assert not (run_dir / "figures").exists()
+
+
+def test_compare_reads_an_optimisation_folder(tmp_path):
+    opt = os.path.join(ROOT, "experiments", "c_png_igpso.toml")
+    r = subprocess.run([CLI, "optimize", str(opt), "--out", str(tmp_path / "c"), "-q"], capture_output=True, text=True,
+                       cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    subprocess.run([CLI, "run", scenario("a1_lead_accelerates"), "--out", str(tmp_path / "a1"), "-q"], check=True)
+    r = subprocess.run([CLI, "compare", str(tmp_path / "a1"), str(tmp_path / "c"), "--out", str(tmp_path / "cmp")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([CLI, "plot", str(tmp_path / "c")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr

@@ -61,6 +61,13 @@ CsvTextTable read_csv_text_table(const std::string& path) {
     if (s.empty() || s.front() == '#') continue;
     auto cells = split(s);
     if (t.header.empty()) {
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        for (std::size_t k = 0; k < i; ++k) {
+          if (cells[k] == cells[i]) {
+            throw InputError(fmt::format("{}:{}: column '{}' appears twice in the header", path, line_no, printable(cells[i])));
+          }
+        }
+      }
       t.header = std::move(cells);
       continue;
     }

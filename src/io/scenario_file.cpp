@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -10,6 +11,8 @@
 #include "pgaccs/energy/cell_library.h"
 #include "pgaccs/io/csv_table.h"
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/library.h"
+#include "pgaccs/io/paths.h"
 #include "pgaccs/io/provenance.h"
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/units.h"
@@ -41,6 +44,8 @@ struct VehicleDraft {
   // Where `road_load.model = "coastdown"` was set: a base file may choose the model and leave the
   // coefficients to the files that extend it, so they are checked once the whole chain is read.
   std::string coastdown_set_at;
+  // Which of A, B, C some layer gave (any unit): a coast-down needs all three, not a default 0.
+  std::array<bool, 3> coastdown_given{};
 };
 
 std::vector<double> all_kmh_to_mps(std::vector<double> v) {
@@ -224,6 +229,9 @@ void read_road_load(TomlSection t, VehicleDraft& d) {
         kNewtonPerLbf / (kMpsPerMph * kMpsPerMph) * t.number("C_lbf_per_mph2", 0.0, Range::closed(0.0, 1.0));
   }
   r.includes_drive_unit_drag = t.boolean("includes_drive_unit_drag", r.includes_drive_unit_drag);
+  d.coastdown_given[0] = d.coastdown_given[0] || t.has("A_N") || t.has("A_lbf");
+  d.coastdown_given[1] = d.coastdown_given[1] || t.has("B_N_per_mps") || t.has("B_lbf_per_mph");
+  d.coastdown_given[2] = d.coastdown_given[2] || t.has("C_N_per_mps2") || t.has("C_lbf_per_mph2");
   if (r.model == RoadLoadModel::Coastdown) {
     // The road load must resist motion over the whole speed range (a negative B may not win).
     for (double v = 0.0; v <= 70.0; v += 0.5) {
@@ -360,10 +368,15 @@ void read_vehicle_table(TomlSection& t, VehicleDraft& d) {
 void finalize_vehicle(VehicleDraft& d, std::vector<std::string>* warnings) {
   VehicleParams& v = d.params;
   const RoadLoadParams& rl = v.body.road_load;
-  if (rl.model == RoadLoadModel::Coastdown && rl.coastdown_A_N == 0.0 && rl.coastdown_C_N_per_mps2 == 0.0) {
-    throw InputError(fmt::format("{} = \"coastdown\" needs A, B, C (A_N, B_N_per_mps, C_N_per_mps2 or A_lbf, "
-                                 "B_lbf_per_mph, C_lbf_per_mph2) in this file or one that extends it",
-                                 d.coastdown_set_at));
+  if (rl.model == RoadLoadModel::Coastdown &&
+      !(d.coastdown_given[0] && d.coastdown_given[1] && d.coastdown_given[2])) {
+    std::vector<std::string> missing;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!d.coastdown_given[k]) missing.emplace_back(std::string(1, "ABC"[k]));
+    }
+    throw InputError(fmt::format("{} = \"coastdown\" needs A, B and C (A_N, B_N_per_mps, C_N_per_mps2 or A_lbf, "
+                                 "B_lbf_per_mph, C_lbf_per_mph2) in this file or one that extends it; {} not given",
+                                 d.coastdown_set_at, fmt::join(missing, ", ")));
   }
   const CellDraft& c = d.cells;
   const BatteryParams limits = v.battery;
@@ -393,10 +406,24 @@ void finalize_vehicle(VehicleDraft& d, std::vector<std::string>* warnings) {
   }
 }
 
+void read_vehicle_file_into(const std::string& path, VehicleDraft& d);
+
+// A preset is the paper's D-class sedan (the defaults) or any library vehicle by name.
 VehicleDraft vehicle_from_preset(TomlSection& t) {
-  const std::string preset = t.string("preset", "dclass_sedan", {"dclass_sedan"});
-  (void)preset;  // the only preset: the paper's D-class sedan, which the defaults are
-  return VehicleDraft{};
+  VehicleDraft d;
+  if (t.has("preset") && t.has("file")) t.fail("file", "cannot be given together with preset (choose one base vehicle)");
+  const std::string preset = t.string("preset", "dclass_sedan");
+  if (preset == "dclass_sedan") return d;
+  const std::filesystem::path file = std::filesystem::path(data_root()) / "vehicles" / (preset + ".toml");
+  std::error_code ec;
+  const bool plain = preset.find('/') == std::string::npos && preset.find("..") == std::string::npos;
+  if (!plain || preset == "base_ev" || !std::filesystem::is_regular_file(file, ec)) {
+    std::vector<std::string> names;
+    for (const LibraryVehicle& v : library_vehicles()) names.push_back(v.name);
+    t.fail("preset", fmt::format("= \"{}\" must be a library vehicle: {} (pgaccs vehicles)", preset, fmt::join(names, ", ")));
+  }
+  read_vehicle_file_into(file.string(), d);
+  return d;
 }
 
 void read_vehicle_file_into(const std::string& path, VehicleDraft& d) {
@@ -701,6 +728,11 @@ LoadedScenario load_from_table(const toml::table& root, const std::string& file)
   }
   s.road.tyre.friction_coefficient =
       road.number("friction_coefficient", s.road.tyre.friction_coefficient, Range::closed(0.05, 2.0));
+  if (s.cycle && !s.cycle->grade.empty()) {
+    if (!s.road.x_m.empty()) road.fail("grade_profile", "cannot be given with a drive cycle file that has a grade column");
+    s.road.x_m = s.cycle->grade_x_m;
+    s.road.grade = s.cycle->grade;
+  }
   road.finish();
   top.finish();
 
@@ -813,6 +845,15 @@ LoadedScenario load_scenario_text(const std::string& text, const std::string& so
   const toml::table root = parse_toml_text(text, source_name);
   const std::string name = (std::filesystem::path(base_dir) / source_name).string();
   return load_from_table(root, name);
+}
+
+nlohmann::json scenario_key_values(const std::string& text, const std::string& source_name,
+                                   const std::string& base_dir) {
+  const toml::table root = parse_toml_text(text, source_name);
+  const std::string name = (std::filesystem::path(base_dir) / source_name).string();
+  KeyValueRecorder recorder(name);
+  (void)load_from_table(root, name);
+  return recorder.values();
 }
 
 LoadedScenario load_scenario_with_overrides(const std::string& text, const std::string& path,

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
+#include <string_view>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -110,10 +113,31 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   return text;
 }
 
+// A [table] or [[array]] header from its '[' at `i`: its name may hold only bare-key characters,
+// dots, spaces and quoted parts (toml++ 3.3 reaches an assertion on `[@[`).
+void check_table_header(const std::string& text, std::size_t i, const std::string& name) {
+  std::size_t j = i + 1;
+  if (j < text.size() && text[j] == '[') ++j;
+  for (; j < text.size() && text[j] != ']' && text[j] != '\n'; ++j) {
+    const char c = text[j];
+    if (c == '"' || c == '\'') {
+      const std::size_t end = text.find_first_of(std::string(1, c) + "\n", j + 1);
+      if (end == std::string::npos || text[end] != c) fail_at(name, text, j, "an unclosed quoted key in a [table] header");
+      j = end;
+      continue;
+    }
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == ' ' || c == '\t')) {
+      fail_at(name, text, j, "a [table] header's name may hold only letters, digits, '_', '-', '.' and quoted parts");
+    }
+  }
+}
+
 void check_toml_text(const std::string& text, const std::string& name) {
   enum class In { Code, Comment, Basic, Literal, MultiBasic, MultiLiteral } in = In::Code;
   bool line_start = true;  // only spaces so far on this line (outside strings)
   int depth = 0;           // of [] and {} outside strings: a '[' opens a header only at depth 0
+  std::string open;        // the brackets open outside strings, innermost last: a closer must match
+  char previous = '\n';    // the last character outside strings and spaces
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     const auto starts = [&](const char* t) { return text.compare(i, std::char_traits<char>::length(t), t) == 0; };
@@ -153,6 +177,7 @@ void check_toml_text(const std::string& text, const std::string& name) {
     }
     if (c == '\n') {
       line_start = true;
+      previous = '\n';
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
@@ -164,6 +189,7 @@ void check_toml_text(const std::string& text, const std::string& name) {
       continue;
     }
     if (line_start && depth == 0 && c == '[') {
+      check_table_header(text, i, name);
       std::size_t j = i + 1;
       if (j < text.size() && text[j] == '[') ++j;
       while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
@@ -171,9 +197,27 @@ void check_toml_text(const std::string& text, const std::string& name) {
         fail_at(name, text, i, "a [table] header needs a name");
       }
     }
+    const bool at_line_start = line_start;
     line_start = false;
-    if (c == '[' || c == '{') ++depth;
-    if ((c == ']' || c == '}') && depth > 0) --depth;
+    if (c == '[' || c == '{') {
+      ++depth;
+      open.push_back(c);
+    }
+    if (c == ']' || c == '}') {
+      // toml++ 3.3 reaches TOML_UNREACHABLE on `x = [}`: a closer must match its opener.
+      const char opener = c == ']' ? '[' : '{';
+      if (!open.empty() && open.back() != opener) {
+        fail_at(name, text, i, fmt::format("'{}' closes a '{}'", c, open.back()));
+      }
+      if (!open.empty()) open.pop_back();
+      if (depth > 0) --depth;
+    }
+    if ((c == '"' || c == '\'') && !at_line_start && std::string_view("=[{,.").find(previous) == std::string_view::npos) {
+      // A string starts a value or a key; one right after a value (`x = 1'...`) is refused here,
+      // before toml++ 3.3 reaches an assertion on what follows.
+      fail_at(name, text, i, fmt::format("a quote right after '{}': a string must start a value or a key", previous));
+    }
+    previous = c;
     if (starts("\"\"\"")) {
       in = In::MultiBasic;
       i += 2;

@@ -72,6 +72,21 @@ std::string Range::text() const {
   return fmt::format("be in {}{}, {}{}", lo_inclusive ? '[' : '(', lo, hi, hi_inclusive ? ']' : ')');
 }
 
+namespace {
+thread_local KeyValueRecorder* current_recorder = nullptr;
+}  // namespace
+
+KeyValueRecorder::KeyValueRecorder(std::string file) : file_(std::move(file)), outer_(current_recorder) {
+  current_recorder = this;
+}
+KeyValueRecorder::~KeyValueRecorder() { current_recorder = outer_; }
+
+template <typename T>
+T TomlSection::noted(const std::string& key, T value) const {
+  if (current_recorder && current_recorder->file_ == file_) current_recorder->values_[full_key(key)] = value;
+  return value;
+}
+
 TomlSection::TomlSection(std::string file, std::string prefix, const toml::table* table)
     : file_(std::move(file)), prefix_(std::move(prefix)), table_(table) {}
 
@@ -123,58 +138,58 @@ double TomlSection::as_number(const std::string& key, const toml::node& n) const
 double TomlSection::number(const std::string& key, double current, Range range) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   const double v = as_number(key, *n);
   if (!range.contains(v)) fail(key, fmt::format("= {} must {}", node_text(*n), range.text()));
-  return v;
+  return noted(key, v);
 }
 
 int TomlSection::integer(const std::string& key, int current, int lo, int hi) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   if (!n->is_integer()) fail(key, fmt::format("= {} must be an integer, not {}", node_text(*n), type_name(*n)));
   const auto v = n->as_integer()->get();
   if (v < lo || v > hi) fail(key, fmt::format("= {} must be in [{}, {}]", v, lo, hi));
-  return static_cast<int>(v);
+  return noted(key, static_cast<int>(v));
 }
 
 long long TomlSection::integer64(const std::string& key, long long current, long long lo, long long hi) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   if (!n->is_integer()) fail(key, fmt::format("= {} must be an integer, not {}", node_text(*n), type_name(*n)));
   const auto v = n->as_integer()->get();
   if (v < lo || v > hi) fail(key, fmt::format("= {} must be in [{}, {}]", v, lo, hi));
-  return static_cast<long long>(v);
+  return noted(key, static_cast<long long>(v));
 }
 
 bool TomlSection::boolean(const std::string& key, bool current) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   if (!n->is_boolean()) fail(key, fmt::format("= {} must be true or false, not {}", node_text(*n), type_name(*n)));
-  return n->as_boolean()->get();
+  return noted(key, n->as_boolean()->get());
 }
 
 std::string TomlSection::string(const std::string& key, const std::string& current,
                                 const std::vector<std::string>& allowed) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   if (!n->is_string()) fail(key, fmt::format("= {} must be a string, not {}", node_text(*n), type_name(*n)));
   std::string v = n->as_string()->get();
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     fail(key, fmt::format("= \"{}\" must be one of: {}", v, fmt::join(allowed, ", ")));
   }
-  return v;
+  return noted(key, std::move(v));
 }
 
 std::vector<double> TomlSection::numbers(const std::string& key, const std::vector<double>& current,
                                          Range range, std::size_t min_count) {
   accept(key);
   const toml::node* n = node(key);
-  if (!n) return current;
+  if (!n) return noted(key, current);
   const toml::array* a = n->as_array();
   if (!a) fail(key, fmt::format("= {} must be an array of numbers, not {}", node_text(*n), type_name(*n)));
   if (a->size() < min_count) fail(key, fmt::format("has {} values, needs at least {}", a->size(), min_count));
@@ -187,7 +202,7 @@ std::vector<double> TomlSection::numbers(const std::string& key, const std::vect
     if (!range.contains(v)) fail_item(key, item, fmt::format("= {} must {}", node_text(e), range.text()));
     out.push_back(v);
   }
-  return out;
+  return noted(key, std::move(out));
 }
 
 std::vector<std::array<double, 2>> TomlSection::pairs(const std::string& key, Range first, Range second) {
@@ -253,8 +268,9 @@ void TomlSection::finish() const {
     if (known_.count(key)) continue;
     const int line = k.source().begin.line > 0 ? static_cast<int>(k.source().begin.line)
                                                 : static_cast<int>(v.source().begin.line);
-    throw InputError(fmt::format("{}:{}: unknown key '{}' (known here: {})", file_, line,
-                                 full_key(key), fmt::join(known_, ", ")));
+    // A key set by a sweep or from Python has no line in the file.
+    const std::string where = line > 0 ? fmt::format("{}:{}", file_, line) : file_;
+    throw InputError(fmt::format("{}: unknown key '{}' (known here: {})", where, full_key(key), fmt::join(known_, ", ")));
   }
 }
 

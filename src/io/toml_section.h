@@ -2,6 +2,7 @@
 // A TOML table being read: typed getters that check ranges and remember which keys they asked
 // for, so that finish() can reject every key nobody asked for. Private to the loader.
 
+#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include <array>
@@ -33,6 +34,24 @@ struct Range {
 /// Parses a TOML file (or text); a syntax error becomes InputError "file:line:column: ...".
 [[nodiscard]] toml::table parse_toml_file(const std::string& path);
 [[nodiscard]] toml::table parse_toml_text(const std::string& text, const std::string& source_name);
+
+/// While one is alive on a thread, every scalar key that a TomlSection of `file` reads is noted
+/// with the value the loader uses (the file's, or the default): how Python reads defaults back.
+class KeyValueRecorder {
+ public:
+  explicit KeyValueRecorder(std::string file);
+  ~KeyValueRecorder();
+  KeyValueRecorder(const KeyValueRecorder&) = delete;
+  KeyValueRecorder& operator=(const KeyValueRecorder&) = delete;
+  /// {"dotted.key": value} of every key read so far.
+  [[nodiscard]] const nlohmann::json& values() const noexcept { return values_; }
+
+ private:
+  friend class TomlSection;
+  std::string file_;
+  nlohmann::json values_ = nlohmann::json::object();
+  KeyValueRecorder* outer_;
+};
 
 class TomlSection {
  public:
@@ -78,6 +97,8 @@ class TomlSection {
 
  private:
   double as_number(const std::string& key, const toml::node& n) const;
+  template <typename T>
+  T noted(const std::string& key, T value) const;
   std::string file_, prefix_;
   const toml::table* table_;
   std::set<std::string> known_;

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <cctype>
 #include <utility>
 #include <vector>
@@ -55,20 +57,20 @@ std::string upper(std::string s) {
 DriveCycle ece15() {
   std::vector<double> t, v;
   append(kEce15, 0.0, t, v);
-  return {"ECE15", SpeedProfile(std::move(t), std::move(v)), {}};
+  return {"ECE15", SpeedProfile(std::move(t), std::move(v)), {}, {}, {}};
 }
 
 DriveCycle eudc() {
   std::vector<double> t, v;
   append(kEudc, 0.0, t, v);
-  return {"EUDC", SpeedProfile(std::move(t), std::move(v)), {}};
+  return {"EUDC", SpeedProfile(std::move(t), std::move(v)), {}, {}, {}};
 }
 
 DriveCycle nedc() {
   std::vector<double> t, v;
   for (int k = 0; k < 4; ++k) append(kEce15, 195.0 * k, t, v);
   append(kEudc, 780.0, t, v);
-  return {"NEDC", SpeedProfile(std::move(t), std::move(v)), {}};
+  return {"NEDC", SpeedProfile(std::move(t), std::move(v)), {}, {}, {}};
 }
 
 namespace {
@@ -108,6 +110,29 @@ std::vector<std::string> builtin_cycle_names() {
   return names;
 }
 
+std::vector<BuiltinCycleInfo> builtin_cycles() {
+  const std::string unece = "UNECE R83 Annex 4a, Appendix 1 (built into pgaccs from the regulation's tables)";
+  std::vector<BuiltinCycleInfo> out;
+  for (const auto& [name, alias] : {std::pair{"NEDC", ""}, std::pair{"ECE15", "ECE-15"}, std::pair{"EUDC", ""}}) {
+    const DriveCycle c = builtin_cycle(name);
+    out.push_back({name, alias, c.duration_s(), c.distance_m(), unece});
+  }
+  for (const DataCycle& d : kDataCycles) {
+    const std::string file = (std::filesystem::path(data_root()) / "data" / "cycles" / d.file).string();
+    const DriveCycle c = builtin_cycle(d.name);
+    // The file's own first two comment lines: the schedule's regulation and where it was taken from.
+    std::string source;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line) && line.rfind('#', 0) == 0;) {
+      if (line.find("Source:") != std::string::npos || source.empty()) {
+        source += (source.empty() ? "" : "; ") + line.substr(line.find_first_not_of("# "));
+      }
+    }
+    out.push_back({d.name, d.alias, c.duration_s(), c.distance_m(), source});
+  }
+  return out;
+}
+
 DriveCycle builtin_cycle(const std::string& name) {
   const std::string n = upper(name);
   if (n == "NEDC") return nedc();
@@ -126,8 +151,20 @@ DriveCycle builtin_cycle(const std::string& name) {
 
 DriveCycle load_cycle_csv(const std::string& path) {
   const CsvTable table = read_csv_table(path);
+  for (const std::string& h : table.header) {
+    // FASTSim's cycle files carry road_type (its own auxiliary-load class): read and not used.
+    if (h != "time_s" && h != "speed_kmh" && h != "speed_mps" && h != "grade" && h != "road_type") {
+      throw InputError(fmt::format("{}: unknown column '{}' (a drive cycle has time_s, speed_kmh or speed_mps, and "
+                                   "optionally grade as rise over run; road_type is read and not used)",
+                                   path, h));
+    }
+  }
   const int tc = table.column("time_s");
   int vc = table.column("speed_kmh");
+  if (vc >= 0 && table.column("speed_mps") >= 0) {
+    throw InputError(fmt::format("{}: give speed_kmh or speed_mps, not both", path));
+  }
+  const int gc = table.column("grade");
   const double scale = vc >= 0 ? 1.0 / kKmhPerMps : 1.0;
   if (vc < 0) vc = table.column("speed_mps");
   if (tc < 0 || vc < 0) {
@@ -150,11 +187,28 @@ DriveCycle load_cycle_csv(const std::string& path) {
       throw InputError(fmt::format("{}: {} = {} must be in [0, {}] (400 km/h)", table.where(r), table.header[vc], vs,
                                    vc == table.column("speed_kmh") ? 400.0 : kmh_to_mps(400.0)));
     }
+    if (gc >= 0 && !(std::abs(table.rows[r][gc]) <= 0.5)) {
+      throw InputError(fmt::format("{}: grade = {} must be in [-0.5, 0.5] (rise over run: 0.05 is 5 %)", table.where(r),
+                                   table.rows[r][gc]));
+    }
     t.push_back(ts);
     v.push_back(vs * scale);
   }
   if (t.size() < 2) throw InputError(fmt::format("{}: a drive cycle needs at least two rows", path));
-  return {path, SpeedProfile(std::move(t), std::move(v)), {}};
+  DriveCycle cycle{path, SpeedProfile(t, std::move(v)), {}, {}, {}};
+  if (gc >= 0) {
+    // The grade of each row where the schedule stands then: the road under a car that follows it.
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      const double x = cycle.profile.distance_m(0.0, t[r]);
+      if (!cycle.grade_x_m.empty() && x <= cycle.grade_x_m.back()) {
+        cycle.grade.back() = table.rows[r][gc];  // standing: the last grade given at this place
+        continue;
+      }
+      cycle.grade_x_m.push_back(x);
+      cycle.grade.push_back(table.rows[r][gc]);
+    }
+  }
+  return cycle;
 }
 
 }  // namespace pgaccs

@@ -203,13 +203,15 @@ TEST(Validate, LibraryAgainstEpaIsStableAndHonest) {
                               std::all_of(one.rows.begin(), one.rows.end(), [](const auto& r) { return r.within_bound; }));
 }
 
-TEST(Validate, CommandExitsOneOutsideItsBoundsAndTwoOnBadInput) {
+TEST(Validate, CommandReportsWithZeroChecksWithOneAndRefusesWithTwo) {
   const auto out = std::filesystem::temp_directory_path() / "pgaccs_validate_test";
   std::filesystem::remove_all(out);
   const std::string o = " --force --out " + out.string();
-  EXPECT_EQ(run_cli("validate --vehicle mini_cooper_se_2022 --max-error 50 --max-mean-abs-error 50" + o), 0);
+  EXPECT_EQ(run_cli("validate --check --vehicle mini_cooper_se_2022 --max-error 50 --max-mean-abs-error 50" + o), 0);
   EXPECT_TRUE(std::filesystem::exists(out / "validation.csv"));
-  EXPECT_EQ(run_cli("validate --vehicle mini_cooper_se_2022 --max-error 0.01" + o), 1);
+  // Without --check a report outside the bounds is still a finished report; with it, exit 1.
+  EXPECT_EQ(run_cli("validate --vehicle mini_cooper_se_2022 --max-error 0.01" + o), 0);
+  EXPECT_EQ(run_cli("validate --check --vehicle mini_cooper_se_2022 --max-error 0.01" + o), 1);
   EXPECT_EQ(run_cli("validate --vehicle no_such_car" + o), 2);
   EXPECT_EQ(run_cli("validate --max-error -1" + o), 2);
   const auto bad = out / "bad.csv";

@@ -22,6 +22,12 @@ struct LoadedScenario {
 [[nodiscard]] LoadedScenario load_scenario_file(const std::string& path);
 /// The same from text; relative data-file paths resolve against base_dir.
 /// @throws InputError
+/// Every key the loader reads for this scenario text, with the value it uses: the text's own, or
+/// the default (or the vehicle file's). {"vehicle.mass_kg": 1458.0, ...}; how Python reads defaults.
+/// @throws InputError as load_scenario_text
+[[nodiscard]] nlohmann::json scenario_key_values(const std::string& text, const std::string& source_name,
+                                                 const std::string& base_dir);
+
 [[nodiscard]] LoadedScenario load_scenario_text(const std::string& text, const std::string& source_name,
                                                 const std::string& base_dir = ".");
 

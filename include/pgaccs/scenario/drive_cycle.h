@@ -22,6 +22,9 @@ struct DriveCycle {
   std::string name;
   SpeedProfile profile;
   CycleTolerance tolerance;
+  /// Road grade along the schedule (a cycle file's `grade` column, by the distance the schedule
+  /// has covered at each row); empty for a flat cycle. A scenario's road takes it.
+  std::vector<double> grade_x_m, grade;
 
   [[nodiscard]] double duration_s() const noexcept { return profile.end_s(); }
   [[nodiscard]] double distance_m() const noexcept { return profile.distance_m(0.0, duration_s()); }
@@ -39,6 +42,15 @@ struct DriveCycle {
 /// Names of the built-in cycles (case-insensitive): NEDC, ECE15, EUDC, UDDS (FTP72), FTP75,
 /// HWFET, US06, WLTC3B, ARTEMIS_URBAN, ARTEMIS_RURAL, ARTEMIS_MOTORWAY_130.
 [[nodiscard]] std::vector<std::string> builtin_cycle_names();
+
+struct BuiltinCycleInfo {
+  std::string name, alias;
+  double duration_s = 0.0, distance_m = 0.0;
+  std::string source;  ///< the regulation, and the file the schedule was taken from
+};
+
+/// Every built-in drive cycle with its duration, distance and source (`pgaccs cycles`).
+[[nodiscard]] std::vector<BuiltinCycleInfo> builtin_cycles();
 
 /// Built-in cycle by name (the data-file ones are read from data_root()/data/cycles).
 /// @throws InputError naming the unknown cycle and the known ones
