@@ -8,6 +8,7 @@ packages=(
   libpagmo-dev libtbb-dev libboost-serialization-dev libeigen3-dev
   libssl-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas python3-distributed
+  python3-venv python3-pip python3-setuptools python3-wheel
 )
 missing=()
 for p in "${packages[@]}"; do

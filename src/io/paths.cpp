@@ -40,6 +40,10 @@ std::string data_root() {
 std::string python_package_dir() {
   if (const char* env = std::getenv("PGACCS_PYTHON_DIR")) return env;
   static const fs::path prefix = install_prefix();
+  std::error_code ec;
+  // A pip install lays the package out as its own prefix (pgaccs/bin, pgaccs/share): its parent
+  // directory is the one to put on the path.
+  if (!prefix.empty() && fs::exists(prefix / "__init__.py", ec)) return prefix.parent_path().string();
   if (!prefix.empty()) return (prefix / PGACCS_PYTHON_INSTALL_SUBDIR).string();
   return PGACCS_BUILD_PYTHON_DIR;
 }

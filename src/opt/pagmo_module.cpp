@@ -25,6 +25,7 @@ std::vector<fs::path> candidates() {
   if (::dladdr(reinterpret_cast<void*>(&pagmo_module), &info) != 0 && info.dli_fname) {
     const fs::path here = fs::path(info.dli_fname).parent_path();
     paths.push_back(here / kModuleName);
+    paths.push_back(here / "lib" / kModuleName);  // a pip install: pgaccs/_pgaccs*.so and pgaccs/lib
     paths.push_back(here / ".." / "lib" / kModuleName);
     paths.push_back(here / ".." / "lib" / "pgaccs" / kModuleName);
     paths.push_back(here / ".." / ".." / ".." / "pgaccs" / kModuleName);  // lib/python3/dist-packages/pgaccs -> lib/pgaccs
