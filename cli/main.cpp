@@ -361,8 +361,7 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
   o.progress = [&](const std::string& what) {
     if (!c.quiet) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print("[{:5.1f} s] {}\n", s, what);
-      std::fflush(stdout);
+      fmt::print(stderr, "[{:5.1f} s] {}\n", s, what);  // progress on stderr, as every command's
     }
   };
   (void)reproduce_paper(o);

@@ -93,6 +93,20 @@ def _pct(a, b):
     return 100.0 * (a - b) / b
 
 
+def seed_1_lines(c):
+    """Which run found the optimum the report uses, and what IGPSO's seed 1 alone gives."""
+    o = c["optimum"]
+    if "found_by" not in o:
+        return []
+    s1 = c["igpso_seed_1"]
+    return [f"The optimum above is the best that any run on this fitness found: {o['found_by']} "
+            f"({o['igpso_seeds_within_half_percent']} of {o['igpso_seeds']} IGPSO seeds reach it within 0.5 %). "
+            f"IGPSO with seed 1 alone (what `pgaccs optimize experiments/c_png_igpso.toml` runs) stops at "
+            f"a_x1 = {s1['optimum']['pulse_accel_mps2']:.4f}, a_x2 = {s1['optimum']['glide_accel_mps2']:.4f} m/s^2: "
+            f"{s1['C_optimum_vs_cc']['soc_saving_percent']:.1f} % less SOC than CC, against "
+            f"{c['C_optimum_vs_cc']['soc_saving_percent']:.1f} % at the optimum.", ""]
+
+
 def table(s):
     """Rows of (quantity, paper, ours, difference, why), all numbers from summary.json."""
     a1, a2, b, c, d = s["A1"], s["A2"], s["B"], s["C"], s["D"]
@@ -318,6 +332,7 @@ def write_report(out, figs):
     L += ["", f"Saving: {co['soc_saving_percent']:.1f} % of SOC, {co['energy_saving_percent']:.1f} % of battery energy, "
           f"{co['corrected_energy_saving_percent']:.1f} % with the end-speed kinetic energy difference "
           f"({co['end_kinetic_difference_J']:.0f} J) credited.", "",
+          *seed_1_lines(s["C"]),
           f"![PnG]({figs['fig10_png_optimum']})", "", f"![CC]({figs['fig11_cc']})", "",
           f"![IGPSO]({figs['igpso_convergence']})", "",
           "### Optimisers on one budget", "",

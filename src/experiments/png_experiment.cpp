@@ -24,6 +24,14 @@ nlohmann::json trip_json(const TripFigures& t) {
   return j;
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
 nlohmann::json comparison_json(const PulseGlideComparison& c) {
   return {{"png", trip_json(c.png)},
           {"cc", trip_json(c.cc)},
@@ -32,14 +40,6 @@ nlohmann::json comparison_json(const PulseGlideComparison& c) {
           {"end_kinetic_difference_J", c.end_kinetic_difference_J},
           {"corrected_energy_saving_percent", c.corrected_energy_saving_percent}};
 }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace
 
 PngExperimentResult run_png_experiment(const OptimizeConfig& c,
                                        const std::function<void(const IgpsoIteration&)>& on_iteration) {

@@ -86,6 +86,56 @@ nlohmann::json run_png(const Context& c, const std::string& file, const std::str
   return j;
 }
 
+// C and D read from the best optimum that any run on the paper's fitness found: IGPSO's seed 1
+// alone (what `pgaccs optimize` gives) often stops short on a jagged fitness, so the report takes
+// the best of it, IGPSO's other seeds and the grid, says which, and keeps seed 1 beside it.
+void settle_on_best_optimum(const Context& c, nlohmann::json& block, nlohmann::json* d_block, const std::string& dir,
+                            const OptimizeConfig& config, const PngExperimentResult& seed_1, const BaselineStudy& study) {
+  Point best = seed_1.igpso.best_point;
+  double best_fitness = seed_1.igpso.best_fitness;
+  std::string found_by = "IGPSO seed 1";
+  for (const OptimizerRun& run : study.runs) {
+    if (run.algorithm == "igpso" && run.best_fitness < best_fitness) {
+      best = run.best_point;
+      best_fitness = run.best_fitness;
+      found_by = fmt::format("IGPSO seed {}", run.seed);
+    }
+  }
+  if (study.grid.best_fitness < best_fitness) {
+    best = study.grid.best_point;
+    best_fitness = study.grid.best_fitness;
+    found_by = "the grid";
+  }
+  int seeds_at_best = 0;
+  for (const OptimizerRun& run : study.runs) {
+    seeds_at_best += run.algorithm == "igpso" && run.best_fitness <= best_fitness * (1.0 + 0.005) ? 1 : 0;
+  }
+  block["igpso_seed_1"] = {{"optimum", block["optimum"]}, {"C_optimum_vs_cc", block["C_optimum_vs_cc"]}};
+  RunResult png_trace, cc_trace;
+  const PulseGlideComparison best_vs_cc = compare_with_cc(config.report_trip, best[0], best[1], &png_trace, &cc_trace);
+  block["optimum"] = {{"pulse_accel_mps2", best[0]},
+                      {"glide_accel_mps2", best[1]},
+                      {"fitness_soc_cost", best_fitness},
+                      {"found_by", found_by},
+                      {"igpso_seeds_within_half_percent", seeds_at_best},
+                      {"igpso_seeds", study.seeds}};
+  block["C_optimum_vs_cc"] = comparison_json(best_vs_cc);
+  write_file_atomically(c.out(dir + "/png_trace.csv"), trace_csv(png_trace.trace));
+  write_file_atomically(c.out(dir + "/cc_trace.csv"), trace_csv(cc_trace.trace));
+  if (d_block && config.imposed_glide_accel_mps2) {
+    RunResult imposed_trace;
+    const PulseGlideComparison imposed =
+        compare_with_cc(config.report_trip, best[0], *config.imposed_glide_accel_mps2, &imposed_trace, nullptr);
+    nlohmann::json d = comparison_json(imposed);
+    d["soc_cost_vs_optimum_percent"] =
+        100.0 * (imposed.png.summary.soc_cost() - best_vs_cc.png.summary.soc_cost()) / best_vs_cc.png.summary.soc_cost();
+    d["optimum_soc_cost"] = best_vs_cc.png.summary.soc_cost();
+    d["pulse_from"] = found_by;
+    *d_block = d;
+    write_file_atomically(c.out(dir + "/imposed_trace.csv"), trace_csv(imposed_trace.trace));
+  }
+}
+
 // The vehicle library against the EPA's results (docs/validation.md).
 nlohmann::json run_validation_section(const Context& c) {
   ValidationOptions vo;
@@ -176,6 +226,9 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
   const nlohmann::json cd = run_png(c, "d_png_regen_glide.toml", "C_D", rc, cc);
   j["C"] = cd;
   j["C"].erase("D_imposed_glide_vs_cc");
+  // The run itself is d_png_regen_glide.toml (C's search with D's imposed glide added).
+  j["C"]["name"] = "C_png_igpso";
+  j["C"]["description"] = "PnG optimised against CC at 30 km/h over 5 km (paper Figs. 10-11); D: the optimum's pulse with a regenerative glide";
   j["D"] = cd["D_imposed_glide_vs_cc"];
   j["D"]["optimum_soc_cost"] = rc.optimum.png.summary.soc_cost();
   {
@@ -202,6 +255,11 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     const BaselineStudy study = run_baseline_study(*config, o.seeds, {}, pagmo_seeds);
     write_file_atomically(c.out("baselines/" + key + "_convergence.csv"), baseline_convergence_csv(study));
     j["baselines"][key] = baseline_study_json(study);
+    if (key == "trip_soc_cost") {
+      settle_on_best_optimum(c, j["C"], &j["D"], "C_D", cc, rc, study);
+    } else {
+      settle_on_best_optimum(c, j["C_cycle_average"], nullptr, "C_cycle_average", cca, rca, study);
+    }
   }
 
   // Sensitivity: the optimum's saving as the motor's constant loss and the base speed vary. The

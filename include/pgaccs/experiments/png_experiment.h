@@ -27,6 +27,9 @@ struct PngExperimentResult {
 [[nodiscard]] PngExperimentResult run_png_experiment(const OptimizeConfig& c,
                                                      const std::function<void(const IgpsoIteration&)>& on_iteration = {});
 
+/// A PnG-against-CC table as result.json and summary.json write it.
+[[nodiscard]] nlohmann::json comparison_json(const PulseGlideComparison& c);
+
 /// result.json: settings, optimum, the C (and D) comparison tables.
 [[nodiscard]] nlohmann::json png_experiment_json(const OptimizeConfig& c, const PngExperimentResult& r);
 /// history.csv: one row per IGPSO iteration.
