@@ -132,7 +132,7 @@ configure_package_config_file(cmake/pgaccsConfig.cmake.in ${CMAKE_CURRENT_BINARY
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pgaccsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pgaccsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/pgaccsConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pgaccs)
-install(DIRECTORY vehicles scenarios experiments data DESTINATION ${CMAKE_INSTALL_DATADIR}/pgaccs)
+install(DIRECTORY vehicles scenarios experiments data docs DESTINATION ${CMAKE_INSTALL_DATADIR}/pgaccs)
 install(FILES LICENSE CITATION.cff README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/pgaccs)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/pgaccs-data-root "pgaccs ${PROJECT_VERSION}: the data of an install\n")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pgaccs-data-root DESTINATION ${CMAKE_INSTALL_DATADIR}/pgaccs)

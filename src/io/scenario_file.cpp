@@ -48,6 +48,15 @@ struct VehicleDraft {
   std::array<bool, 3> coastdown_given{};
 };
 
+// The file's name of an enum value, from the same table that reads it (for defaults read back).
+template <typename Map, typename Value>
+std::string name_of(const Map& names, Value v) {
+  for (const auto& [name, value] : names) {
+    if (value == v) return name;
+  }
+  return {};
+}
+
 std::vector<double> all_kmh_to_mps(std::vector<double> v) {
   for (double& x : v) x = kmh_to_mps(x);
   return v;
@@ -107,18 +116,21 @@ void read_motor(TomlSection t, VehicleDraft& d) {
   static const std::map<std::string, MachineType> kMachine{{"induction", MachineType::Induction},
                                                            {"permanent_magnet", MachineType::PermanentMagnet},
                                                            {"externally_excited", MachineType::ExternallyExcited}};
-  const std::string machine = t.string("machine", "", {"induction", "permanent_magnet", "externally_excited"});
+  const std::string machine = t.string("machine", name_of(kMachine, m.machine), {"induction", "permanent_magnet", "externally_excited"});
   if (!machine.empty()) m.machine = kMachine.at(machine);
   m.torque_max_Nm = t.number("torque_max_Nm", m.torque_max_Nm, Range::left_open(0.0, 20000.0));
   m.power_max_W = 1e3 * t.number("power_max_kW", m.power_max_W / 1e3, Range::left_open(0.0, 2000.0));
   m.speed_max_radps =
       rpm_to_radps(t.number("speed_max_rpm", radps_to_rpm(m.speed_max_radps), Range::closed(100.0, 50000.0)));
   m.inverter_on_at_zero_torque = t.boolean("inverter_on_at_zero_torque", m.inverter_on_at_zero_torque);
-  const std::string drag = t.string("drag_with_inverter_off", "", {"none", "spin_losses"});
+  const std::string drag = t.string("drag_with_inverter_off", m.drag_with_inverter_off == ZeroTorqueDrag::None ? "none" : "spin_losses", {"none", "spin_losses"});
   if (!drag.empty()) m.drag_with_inverter_off = drag == "none" ? ZeroTorqueDrag::None : ZeroTorqueDrag::SpinLosses;
   m.spin_loss_share = t.number("spin_loss_share", m.spin_loss_share, Range::closed(0.0, 1.0));
   TomlSection lm = t.section("loss_model");
-  const std::string kind = lm.string("kind", "", {"larminie_lowry", "normalized"});
+  const std::string kind = lm.string("kind", m.loss_kind == LossModelKind::Normalized      ? "normalized"
+                                                : m.loss_kind == LossModelKind::LarminieLowry ? "larminie_lowry"
+                                                                                              : "",
+                                                {"larminie_lowry", "normalized"});
   if (!kind.empty()) m.loss_kind = kind == "normalized" ? LossModelKind::Normalized : LossModelKind::LarminieLowry;
   if (m.loss_kind == LossModelKind::MapFile && lm.has("kind")) m.loss_kind = LossModelKind::LarminieLowry;
   LossModelCoefficients& c = m.loss_model;
@@ -210,9 +222,9 @@ void read_battery(TomlSection t, VehicleDraft& d) {
 
 void read_road_load(TomlSection t, VehicleDraft& d) {
   RoadLoadParams& r = d.params.body.road_load;
-  const std::string model = t.string("model", "", {"physical", "coastdown"});
-  if (!model.empty()) r.model = model == "coastdown" ? RoadLoadModel::Coastdown : RoadLoadModel::Physical;
-  if (model == "coastdown") d.coastdown_set_at = t.where("model") + ": " + t.full_key("model");
+  const std::string model = t.string("model", r.model == RoadLoadModel::Coastdown ? "coastdown" : "physical", {"physical", "coastdown"});
+  r.model = model == "coastdown" ? RoadLoadModel::Coastdown : RoadLoadModel::Physical;
+  if (t.has("model") && model == "coastdown") d.coastdown_set_at = t.where("model") + ": " + t.full_key("model");
   const bool si = t.has("A_N") || t.has("B_N_per_mps") || t.has("C_N_per_mps2");
   const bool epa = t.has("A_lbf") || t.has("B_lbf_per_mph") || t.has("C_lbf_per_mph2");
   if (si && epa) t.fail(t.has("A_lbf") ? "A_lbf" : "B_lbf_per_mph", "cannot be mixed with A_N, B_N_per_mps, C_N_per_mps2");
@@ -292,7 +304,7 @@ void read_gearbox_and_shift(TomlSection& t, VehicleDraft& d) {
   static const std::map<std::string, ShiftStrategy> kShift{{"efficiency_optimal", ShiftStrategy::EfficiencyOptimal},
                                                            {"speed_schedule", ShiftStrategy::SpeedSchedule},
                                                            {"fixed", ShiftStrategy::Fixed}};
-  const std::string strategy = s.string("strategy", "", {"efficiency_optimal", "speed_schedule", "fixed"});
+  const std::string strategy = s.string("strategy", name_of(kShift, v.shift.strategy), {"efficiency_optimal", "speed_schedule", "fixed"});
   if (!strategy.empty()) v.shift.strategy = kShift.at(strategy);
   v.shift.upshift_speeds_mps = all_kmh_to_mps(
       s.numbers("upshift_speeds_kmh", all_mps_to_kmh(v.shift.upshift_speeds_mps), Range::left_open(0.0, 400.0)));
@@ -340,7 +352,7 @@ void read_vehicle_table(TomlSection& t, VehicleDraft& d) {
   read_battery(t.section("battery"), d);
 
   TomlSection br = t.section("brakes");
-  const std::string bs = br.string("strategy", "", {"regen_first", "hydraulic_only"});
+  const std::string bs = br.string("strategy", v.brakes.strategy == BrakeStrategy::RegenFirst ? "regen_first" : "hydraulic_only", {"regen_first", "hydraulic_only"});
   if (!bs.empty()) v.brakes.strategy = bs == "regen_first" ? BrakeStrategy::RegenFirst : BrakeStrategy::HydraulicOnly;
   v.brakes.torque_per_pressure_NmpMPa =
       br.number("torque_per_pressure_NmpMPa", v.brakes.torque_per_pressure_NmpMPa, Range::left_open(0.0, 100000.0));
@@ -547,7 +559,7 @@ void read_controller(TomlSection c, Scenario& s) {
     a.time_headway_s = p.number("time_headway_s", a.time_headway_s, Range::closed(0.0, 10.0));
     a.closing_time_s = p.number("closing_time_s", a.closing_time_s, Range::left_open(0.0, 100.0));
     a.lead_accel_feedforward = p.boolean("lead_accel_feedforward", a.lead_accel_feedforward);
-    const std::string law = p.string("law", "", {"approach", "paper_cth"});
+    const std::string law = p.string("law", a.law == AccLaw::PaperCth ? "paper_cth" : "approach", {"approach", "paper_cth"});
     if (!law.empty()) a.law = law == "paper_cth" ? AccLaw::PaperCth : AccLaw::Approach;
     a.comfort_decel_mps2 = p.number("comfort_decel_mps2", a.comfort_decel_mps2, Range::left_open(0.0, 10.0));
     a.final_stop_decel_mps2 = p.number("final_stop_decel_mps2", a.final_stop_decel_mps2, Range::left_open(0.0, 5.0));
@@ -577,7 +589,7 @@ void read_controller(TomlSection c, Scenario& s) {
   {
     TomlSection p = c.section("mode_switch");
     ModeSwitchParams& m = ctl.mode_switch;
-    const std::string strategy = p.string("strategy", "", {"safe_handover", "paper_table_ii"});
+    const std::string strategy = p.string("strategy", m.strategy == ModeSwitchStrategy::PaperTableII ? "paper_table_ii" : "safe_handover", {"safe_handover", "paper_table_ii"});
     if (!strategy.empty()) m.strategy = strategy == "paper_table_ii" ? ModeSwitchStrategy::PaperTableII : ModeSwitchStrategy::SafeHandover;
     const Range k = Range::closed(-1000.0, 1000.0);
     m.k1_a = p.number("k1_a", m.k1_a, k);

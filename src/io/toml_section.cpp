@@ -83,7 +83,11 @@ KeyValueRecorder::~KeyValueRecorder() { current_recorder = outer_; }
 
 template <typename T>
 T TomlSection::noted(const std::string& key, T value) const {
-  if (current_recorder && current_recorder->file_ == file_) current_recorder->values_[full_key(key)] = value;
+  // The scenario's own keys as they are; a vehicle file's (the only other TOML a scenario reads)
+  // under `vehicle.`, where a scenario would set them.
+  if (current_recorder) {
+    current_recorder->values_[current_recorder->file_ == file_ ? full_key(key) : "vehicle." + full_key(key)] = value;
+  }
   return value;
 }
 
@@ -128,7 +132,12 @@ void TomlSection::fail_item(const std::string& key, const std::string& item, con
   throw InputError(fmt::format("{}: {} {}", where(key), full_key(item), what));
 }
 
-void TomlSection::accept(const std::string& key) { known_.insert(key); }
+void TomlSection::accept(const std::string& key) {
+  known_.insert(key);
+  // A value read by hand is noted as present (its value is the text's own); getters note theirs.
+  const toml::node* n = current_recorder ? node(key) : nullptr;
+  if (n && !n->is_table() && !(n->is_array() && n->as_array()->is_array_of_tables())) noted(key, nullptr);
+}
 
 double TomlSection::as_number(const std::string& key, const toml::node& n) const {
   if (!n.is_number()) fail(key, fmt::format("= {} must be a number, not {}", node_text(n), type_name(n)));
@@ -209,7 +218,7 @@ std::vector<std::array<double, 2>> TomlSection::pairs(const std::string& key, Ra
   accept(key);
   std::vector<std::array<double, 2>> out;
   const toml::node* n = node(key);
-  if (!n) return out;
+  if (!n) return noted(key, out);
   const toml::array* a = n->as_array();
   if (!a || a->empty()) fail(key, "must be a non-empty array of [a, b] pairs");
   for (std::size_t i = 0; i < a->size(); ++i) {
@@ -227,7 +236,7 @@ std::vector<std::array<double, 2>> TomlSection::pairs(const std::string& key, Ra
     }
     out.push_back({x, y});
   }
-  return out;
+  return noted(key, std::move(out));
 }
 
 std::optional<std::string> TomlSection::path(const std::string& key) {

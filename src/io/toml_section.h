@@ -35,8 +35,9 @@ struct Range {
 [[nodiscard]] toml::table parse_toml_file(const std::string& path);
 [[nodiscard]] toml::table parse_toml_text(const std::string& text, const std::string& source_name);
 
-/// While one is alive on a thread, every scalar key that a TomlSection of `file` reads is noted
-/// with the value the loader uses (the file's, or the default): how Python reads defaults back.
+/// While one is alive on a thread, every key that a TomlSection of `file` reads is noted with the
+/// value the loader uses (the file's, or the default): how Python reads defaults back. Keys of a
+/// vehicle file the scenario names are noted under `vehicle.`.
 class KeyValueRecorder {
  public:
   explicit KeyValueRecorder(std::string file);

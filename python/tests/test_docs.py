@@ -1,0 +1,169 @@
+"""The docs as a promise: every option, trace column and scenario key that exists is documented,
+and everything documented exists (docs/cli.md, docs/outputs.md, docs/scenario-format.md); the
+counts the docs quote are the real ones; the documented-commands runner fails on a broken command."""
+
+import glob
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+import pgaccs
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("PGACCS_CLI", os.path.join(ROOT, "build", "pgaccs"))
+COMMANDS = ["run", "cycle", "optimize", "baselines", "reproduce", "maneuvers", "validate", "sweep", "plot", "compare",
+            "vehicles", "cycles"]
+
+
+def read(rel):
+    with open(os.path.join(ROOT, rel), encoding="utf-8") as f:
+        return f.read()
+
+
+def cli_md_sections():
+    """{command: text of its section} from docs/cli.md."""
+    out, current = {}, None
+    for line in read("docs/cli.md").splitlines():
+        m = re.match(r"^## `pgaccs (\w+)", line)
+        if m:
+            current = m.group(1)
+            out[current] = ""
+        elif line.startswith("## "):
+            current = None
+        elif current:
+            out[current] += line + "\n"
+    return out
+
+
+def help_options(command):
+    text = subprocess.run([CLI, command, "--help"], check=True, capture_output=True, text=True).stdout
+    options = re.split(r"^options:", text, maxsplit=1, flags=re.M | re.I)[-1]
+    return {m for m in re.findall(r"^\s+(?:-\w,)?(--[a-z][a-z0-9-]*)", options, re.M)} - {"--help"}
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_option_is_documented_and_every_documented_one_exists(command):
+    sections = cli_md_sections()
+    assert command in sections, f"docs/cli.md has no section for pgaccs {command}"
+    documented = set(re.findall(r"`(--[a-z][a-z0-9-]*)`", sections[command]))
+    actual = help_options(command)
+    assert actual - documented == set(), f"pgaccs {command}: options not in docs/cli.md"
+    assert documented - actual == set(), f"pgaccs {command}: docs/cli.md documents options it does not have"
+
+
+def test_every_command_is_documented():
+    out = subprocess.run([CLI, "--help"], check=True, capture_output=True, text=True).stdout
+    listed = set(re.findall(r"^\s{2}(\w+)\s", out.split("SUBCOMMANDS")[-1], re.M))
+    assert listed == set(COMMANDS) == set(cli_md_sections())
+
+
+def test_every_trace_column_is_documented_and_every_documented_one_exists():
+    header = pgaccs._pgaccs._trace_csv_header().split(",")
+    text = read("docs/outputs.md")
+    table = text.split("## trace.csv", 1)[1].split("\n## ", 1)[0]
+    documented = set()
+    for line in table.splitlines():
+        if line.startswith("| `"):
+            documented |= set(re.findall(r"`([a-z][A-Za-z0-9_]*)`", line.split("|")[1]))
+    assert set(header) - documented == set(), "trace columns missing from docs/outputs.md"
+    assert documented - set(header) == set(), "docs/outputs.md documents trace columns that do not exist"
+
+
+def loader_keys(values=None):
+    """Every key the scenario loader reads for the shipped scenarios, maneuvers and library cars,
+    the reference vehicle file and a set-speed schedule (no shipped scenario has one); `values`
+    collects every string value seen."""
+    keys = {}
+    extra = [pgaccs.Scenario('[simulation]\nstop_time_s = 10\n[vehicle]\nfile = "vehicles/dclass_sedan.toml"\n',
+                             base_dir=ROOT),
+             pgaccs.Scenario("[simulation]\nstop_time_s = 10\n[controller]\n"
+                             "set_speed_profile_kmh = [[0.0, 30.0], [5.0, 50.0]]\n")]
+    for s in extra:
+        keys.update(s.defaults())
+    files = glob.glob(os.path.join(ROOT, "scenarios", "*.toml")) + glob.glob(os.path.join(ROOT, "scenarios",
+                                                                                           "maneuvers", "*.toml"))
+    scenarios = [pgaccs.load_scenario(f) for f in files]
+    for name in [os.path.basename(p)[:-5] for p in glob.glob(os.path.join(ROOT, "vehicles", "*.toml"))]:
+        if name == "base_ev":
+            continue
+        s = pgaccs.Scenario()
+        s["vehicle.preset"] = name
+        scenarios.append(s)
+    for s in scenarios:
+        d = s.defaults()
+        keys.update(d)
+        if values is not None:
+            values |= {v for v in d.values() if isinstance(v, str)}
+    return {re.sub(r"\[\d+\]", "", k): v for k, v in keys.items()}
+
+
+def test_every_scenario_key_is_documented_and_every_documented_one_exists():
+    text = read("docs/scenario-format.md")
+    values = set()
+    keys = loader_keys(values)
+    missing = []
+    for key in sorted(keys):
+        parts = key.split(".")
+        leaf, section = parts[-1], ".".join(parts[:-1])
+        start = 0
+        if section:
+            m = re.search(r"`\[\[?" + re.escape(section) + r"\]\]?`", text)
+            if not m:
+                missing.append(f"{key} (no `[{section}]` in the doc)")
+                continue
+            start = m.start()
+        if f"`{leaf}`" not in text[start:] and f"`{parts[-2]}.{leaf}`" not in text[start:]:
+            missing.append(key)
+    assert missing == [], f"scenario keys missing from docs/scenario-format.md: {missing}"
+    leaves = {k.split(".")[-1] for k in keys} | values
+    documented = set()
+    for line in text.splitlines():
+        if line.startswith("| `"):
+            documented |= set(re.findall(r"`([a-z][A-Za-z0-9_]*)`", line.split("|")[1]))
+    assert documented - leaves == set(), f"docs/scenario-format.md documents keys the loader does not read: {documented - leaves}"
+
+
+def test_the_reference_vehicle_file_holds_every_key_of_its_car():
+    s = pgaccs.Scenario()
+    s["vehicle.file"] = os.path.join(ROOT, "vehicles", "dclass_sedan.toml")
+    read_for_the_car = {k for k in pgaccs.Scenario().defaults() if k.startswith("vehicle.")}
+    text = read("vehicles/dclass_sedan.toml")
+    # Keys of models this car does not use, or that name a file or a base, are not in it (its header says so).
+    other_models = {"vehicle.file", "vehicle.preset", "vehicle.extends", "vehicle.name", "vehicle.motor.loss_map_file",
+                    "vehicle.battery.curves_file", "vehicle.battery.cells_in_parallel",
+                    "vehicle.battery.discharge_power_max_kW", "vehicle.road_load.A_N", "vehicle.road_load.B_N_per_mps",
+                    "vehicle.road_load.C_N_per_mps2"} | {k for k in read_for_the_car
+                                                        if re.match(r"vehicle\.motor\.loss_model\.(constant|copper|"
+                                                                    r"inverter|iron|windage)$", k)}
+    missing = [k for k in sorted(read_for_the_car - other_models)
+               if not re.search(r"^" + re.escape(k.split(".")[-1]) + r"\s*=", text, re.M)]
+    assert missing == [], "vehicles/dclass_sedan.toml lacks keys its header promises"
+    defaults = pgaccs.Scenario().defaults()
+    assert {k: v for k, v in s.defaults().items() if k in defaults and defaults[k] != v and not k.endswith(".file")} == {}
+
+
+def test_quoted_counts_are_the_real_ones():
+    cases = len(glob.glob(os.path.join(ROOT, "tests", "bad_inputs", "*.toml")) +
+                glob.glob(os.path.join(ROOT, "tests", "bad_inputs", "*.csv")))
+    assert f"({cases} files, each with its `.expect`)" in read("docs/reliability.md")
+    assert f"a {cases}-case\nbad-input catalogue" in read("README.md")
+    maneuvers = len(glob.glob(os.path.join(ROOT, "scenarios", "maneuvers", "*.toml")))
+    assert f"{maneuvers} maneuvers" in read("README.md")
+
+
+def test_the_documented_commands_runner_fails_on_a_broken_command(tmp_path):
+    md = tmp_path / "doc.md"
+    (tmp_path / "build").symlink_to(os.path.join(ROOT, "build"))
+    runner = [sys.executable, os.path.join(ROOT, "tools", "doc_commands.py"), "--clean-out", "--workdir", str(tmp_path)]
+    md.write_text("```sh\nbuild/pgaccs run no/such/file.toml --out out/x\n```\n")
+    r = subprocess.run(runner + [str(md)], capture_output=True, text=True)
+    assert r.returncode == 1 and "FAIL exit 2 (doc: 0)" in r.stdout, r.stdout
+    md.write_text("```sh\nbuild/pgaccs run no/such/file.toml --out out/x   # a bad input: exit 2\n```\n")
+    r = subprocess.run(runner + [str(md)], capture_output=True, text=True)
+    assert r.returncode == 0 and "1 passed, 0 failed" in r.stdout, r.stdout
+    md.write_text("```sh\nbuild/pgaccs vehicles | head\n```\n")
+    r = subprocess.run(runner + [str(md)], capture_output=True, text=True)
+    assert r.returncode == 1 and "pipe" in r.stdout, r.stdout
