@@ -15,6 +15,7 @@
 #include <regex>
 
 #include "pgaccs/experiments/maneuvers.h"
+#include "pgaccs/experiments/random_maneuvers.h"
 #include "pgaccs/experiments/png_experiment.h"
 #include "pgaccs/experiments/reproduce.h"
 #include "pgaccs/experiments/sweep.h"
@@ -237,6 +238,53 @@ int baselines(const std::string& config_path, const Common& c, int seeds, const 
   return 0;
 }
 
+// `maneuvers --random N`: seeded random scenarios, one table, a reproducer for each failure.
+int random_maneuvers(const RandomManeuverOptions& given, const Common& c, const std::string& cmdline) {
+  for (const std::string& k : given.classes) {
+    const auto& all = random_maneuver_classes();
+    if (std::find(all.begin(), all.end(), k) == all.end()) {
+      throw InputError(fmt::format("--class {}: not a class (classes: {})", k, fmt::join(all, ", ")));
+    }
+  }
+  const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
+  Progress progress(c.quiet);
+  RandomManeuverOptions o = given;
+  const auto t0 = std::chrono::steady_clock::now();
+  o.progress = [&](std::uint64_t done, std::uint64_t all) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.update(fmt::format("random maneuvers: {} of {} ({:.0f} s, about {:.0f} s to go)", done, all, s,
+                                s / static_cast<double>(done) * static_cast<double>(all - done)),
+                    done == all);
+  };
+  const std::vector<RandomManeuverResult> results = run_random_maneuvers(o);
+  progress.done();
+  int failed = 0;
+  for (const RandomManeuverResult& r : results) {
+    if (r.pass) continue;
+    ++failed;
+    write_file_atomically(out_file(out_file(c.out_dir, "failures"), fmt::format("random_{}_{}.toml", o.seed, r.index)), r.toml);
+  }
+  nlohmann::json j = random_maneuvers_json(results);
+  j["seed"] = o.seed;
+  j["provenance"] = provenance_json({}, cmdline);
+  write_file_atomically(out_file(c.out_dir, "random.csv"), random_maneuvers_csv(results));
+  write_file_atomically(out_file(c.out_dir, "random.json"), j.dump(2) + "\n");
+  finish_output_directory(out);
+  if (!c.quiet) {
+    fmt::print("{:14} {:>9} {:>7} {:>16} {:>7} {:>7} {:>14} {:>14} {:>7}\n", "class", "scenarios", "inside",
+               "inside contacts", "beyond", "warned", "contacts bare", "contacts all", "failed");
+    for (const auto& [name, k] : j["classes"].items()) {
+      fmt::print("{:14} {:>9} {:>7} {:>16} {:>7} {:>7} {:>14} {:>14} {:>7}\n", name, k["scenarios"].get<int>(),
+                 k["inside"].get<int>(), k["inside_contacts"].get<int>(), k["beyond"].get<int>(), k["beyond_warned"].get<int>(),
+                 k["beyond_contacts_bare"].get<int>(), k["beyond_contacts_all_layers"].get<int>(), k["failed"].get<int>());
+    }
+    fmt::print("{} of {} random scenarios pass (seed {}); largest per-step jerk of the car {:.1f} m/s^3; wrote {}{}\n",
+               results.size() - static_cast<std::size_t>(failed), results.size(), o.seed, j["max_car_jerk_mps3"].get<double>(),
+               c.out_dir, failed ? fmt::format(" (a reproducer per failure in {})", out_file(c.out_dir, "failures")) : "");
+  }
+  return failed == 0 ? 0 : 1;
+}
+
 int maneuvers(const std::string& dir, const Common& c, const std::string& cmdline) {
   const std::vector<std::string> files = maneuver_files(dir);
   if (files.empty()) throw InputError(fmt::format("{}: no maneuver files (*.toml)", dir));
@@ -453,6 +501,16 @@ int main(int argc, char** argv) {
   std::string man_dir = data_root() + "/scenarios/maneuvers";
   auto* man = app.add_subcommand("maneuvers", "run the maneuver suite (bare ACC and with the safety layers), one table");
   man->add_option("--dir", man_dir, "directory of maneuver files")->check(CLI::ExistingDirectory)->capture_default_str();
+  RandomManeuverOptions man_random;
+  man_random.count = 0;
+  man->add_option("--random", man_random.count, "instead of the suite: this many seeded random scenarios (docs/safety.md)")
+      ->check(integer_in(1, 100'000'000));
+  man->add_option("--seed", man_random.seed, "seed of the random scenarios")->check(integer_in(0, 9'000'000'000'000'000'000LL))
+      ->capture_default_str();
+  man->add_option("--class", man_random.classes, "only this class of random scenario (repeatable)");
+  man->add_option("--threads", man_random.threads, "threads for the random scenarios (0: all cores)")
+      ->check(integer_in(0, 4096))
+      ->capture_default_str();
   add_common(man, man_c, "out/maneuvers");
 
   Common val_c;
@@ -548,6 +606,8 @@ int main(int argc, char** argv) {
     if (*opt) return optimize(optimize_config, opt_c, opt_trace_every, cmdline);
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
     if (*repro) return reproduce(repro_c, repro_seeds, repro_pagmo_seeds, repro_no_report, repro_quick);
+    if (*man && man_random.count > 0) return random_maneuvers(man_random, man_c, cmdline);
+    if (*man && (!man_random.classes.empty())) throw InputError("--class needs --random N");
     if (*man) return maneuvers(man_dir, man_c, cmdline);
     if (*valc) return validate(val_reference, val, val_c, cmdline, val_check);
     if (*vehicles_cmd) return list_vehicles();

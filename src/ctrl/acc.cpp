@@ -80,8 +80,9 @@ SpeedSample acc_reference(const AccParams& p, const AccInput& in) noexcept {
     const double closing = in.ego_speed_mps - in.lead_speed_mps;
     const double e = gap_error - build_up_m(closing);
     Profile f = approach_profile(e, p.closing_time_s, approach_decel(e, closing, p.closing_time_s, plan_decel));
-    if (in.lead_speed_mps < 0.5) {
+    if (in.lead_speed_mps < 0.5 && in.lead_accel_mps2 <= p.lead_braking_threshold_mps2) {
       // Standing behind a standing car: stay put unless the gap is worth closing (no creeping).
+      // A lead that is pulling away is not standing: the ego follows it off at once (resume).
       const bool standing = in.ego_speed_mps < kStandingSpeed_mps;
       f = standing && gap_error < p.restart_gap_m ? Profile{0.0, 0.0} : with_final_stop(f, gap_error, p.final_stop_decel_mps2);
     }

@@ -1,7 +1,10 @@
 #include "pgaccs/ctrl/mode_switch.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "pgaccs/ctrl/threat.h"
 
 namespace pgaccs {
 namespace {
@@ -47,6 +50,12 @@ ModeSwitchOutput next_mode(const ModeSwitchParams& p, const ModeSwitchInput& in,
   const double room = in.gap_m - in.desired_gap_m;
   if (closing > 0.0) {
     out.needed_decel_mps2 = room > 0.0 ? closing * closing / (2.0 * room) : std::numeric_limits<double>::infinity();
+  }
+  if (in.lead_accel_mps2 < -p.lead_braking_mps2) {
+    // Looking ahead: what stopping d_0 behind the braking lead's stopping point takes.
+    out.needed_decel_mps2 = std::max(out.needed_decel_mps2,
+                                     needed_deceleration_mps2(in.gap_m, in.ego_speed_mps, in.lead_speed_mps,
+                                                              in.lead_accel_mps2, in.standstill_gap_m));
   }
   const double ttc = closing > 0.0 ? in.gap_m / closing : std::numeric_limits<double>::infinity();
   if (out.mode == ControlMode::Acc || out.needed_decel_mps2 > p.engage_decel_mps2 || ttc < p.engage_ttc_s) {

@@ -18,14 +18,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Does braking at `decel` (reached at `jerk`, and never beyond `limit(v)`) from (ego_x, ego_v)
 // at t0 keep the ego behind vehicle `o` (rear at lead_x at t0, moving as scripted, in lane until
-// its exit)?
+// its exit)? For the first `delay_s` (the sensor's latency) the ego keeps its speed: it cannot
+// answer what it has not yet been told.
 template <typename Limit>
 bool avoids_contact(double decel, double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o,
-                    double lead_x, Limit limit) {
+                    double lead_x, Limit limit, double delay_s = 0.0) {
   constexpr double dt = 0.002;
   double x = ego_x, v = ego_v, t = t0, a = 0.0;
   while (v > 0.0 && t < t0 + 120.0) {
-    a = std::min({decel, limit(v), a + jerk * dt});
+    a = t < t0 + delay_s ? 0.0 : std::min({decel, limit(v), a + jerk * dt});
     const double v1 = std::max(0.0, v - a * dt);
     x += 0.5 * (v + v1) * dt;
     v = v1;
@@ -36,15 +37,16 @@ bool avoids_contact(double decel, double jerk, double t0, double ego_x, double e
   return true;
 }
 
-double least_decel(double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o, double lead_x) {
+double least_decel(double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o, double lead_x,
+                   double delay_s) {
   constexpr double kMax = 30.0;
   const auto unlimited = [](double) { return kInf; };
-  if (avoids_contact(0.0, jerk, t0, ego_x, ego_v, o, lead_x, unlimited)) return 0.0;
-  if (!avoids_contact(kMax, jerk, t0, ego_x, ego_v, o, lead_x, unlimited)) return kInf;
+  if (avoids_contact(0.0, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s)) return 0.0;
+  if (!avoids_contact(kMax, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s)) return kInf;
   double lo = 0.0, hi = kMax;
   for (int k = 0; k < 40; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (avoids_contact(mid, jerk, t0, ego_x, ego_v, o, lead_x, unlimited) ? hi : lo) = mid;
+    (avoids_contact(mid, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s) ? hi : lo) = mid;
   }
   return hi;
 }
@@ -138,12 +140,17 @@ KinematicThreat classify_threat(const Scenario& s) {
     const OtherVehicleState& o = sim.traffic_states()[i];
     const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
     const double jerk = ctl.acc_authority.iso15622 ? lim.jerk_max_mps3 : 1e3;
-    const double authority = ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2;
-    const double need = least_decel(jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m);
-    // Inside when the ACC's whole authority (which grows as the speed falls) avoids contact.
+    // What the tyres can give on this road bounds any authority (mu g).
+    const double grip = s.road.tyre.friction_coefficient * s.vehicle.body.gravity_mps2;
+    const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
+    const double delay = ctl.radar.latency_s;
+    const double need = least_decel(jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m, delay);
+    // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
+    // grip) applied from the threat's start plus the sensor's latency avoids contact.
     const bool inside = avoids_contact(kInf, jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m, [&](double v) {
-      return ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2 : -ctl.pi.decel_max_mps2;
-    });
+      return std::min(grip, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
+                                                       : -ctl.pi.decel_max_mps2);
+    }, delay);
     // The worst threat: beyond before inside, then the one furthest beyond (or least inside).
     const double margin = need - authority;
     const bool worse = !worst.any || (worst.inside_authority && !inside) ||

@@ -602,6 +602,12 @@ void read_controller(TomlSection c, Scenario& s) {
     m.d2_m = p.number("d2_m", m.d2_m, k);
     m.engage_decel_mps2 = p.number("engage_decel_mps2", m.engage_decel_mps2, Range::left_open(0.0, 10.0));
     m.engage_ttc_s = p.number("engage_ttc_s", m.engage_ttc_s, Range::closed(0.0, 100.0));
+    m.lead_braking_mps2 = p.number("lead_braking_mps2", m.lead_braking_mps2, Range::closed(0.0, 10.0));
+    p.finish();
+  }
+  {
+    TomlSection p = c.section("target_hold");
+    ctl.target_hold.hold_time_s = p.number("hold_time_s", ctl.target_hold.hold_time_s, Range::closed(0.0, 10.0));
     p.finish();
   }
   {

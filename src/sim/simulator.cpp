@@ -124,6 +124,7 @@ void Simulator::reset() {
   follow_png_ = {};
   supervisor_ = {};
   radar_.reset(s.controller.radar, s.dt_s);
+  target_hold_ = {};
   control_mode_ = ControlMode::Cruise;
   start_traffic(s.traffic, 0.0, others_);
   last_accel_mps2_ = last_cmd_mps2_ = 0.0;
@@ -175,8 +176,17 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
   const bool png = ctl.cruise == CruiseMode::PulseAndGlide && !s.cycle;
   const double cruise_ref = png ? set_speed - ctl.pulse_glide.band_mps : set_speed;
   const double d_des = lead.detected ? desired_gap_m(ctl.acc, lead.lead_speed_mps) : 0.0;
-  const ModeSwitchInput mode_in{lead.detected, lead.gap_m, d_des,        lead.lead_speed_mps,
-                                v0,            set_speed,   acc_ref.v_mps, cruise_ref};
+  ModeSwitchInput mode_in;
+  mode_in.lead_detected = lead.detected;
+  mode_in.gap_m = lead.gap_m;
+  mode_in.desired_gap_m = d_des;
+  mode_in.lead_speed_mps = lead.lead_speed_mps;
+  mode_in.lead_accel_mps2 = lead.lead_accel_mps2;
+  mode_in.ego_speed_mps = v0;
+  mode_in.set_speed_mps = set_speed;
+  mode_in.standstill_gap_m = ctl.acc.standstill_gap_m;
+  mode_in.acc_reference_mps = acc_ref.v_mps;
+  mode_in.cruise_reference_mps = cruise_ref;
   control_mode_ = next_mode(ctl.mode_switch, mode_in, control_mode_).mode;
 
   SpeedPiParams pi = ctl.pi;
@@ -375,8 +385,13 @@ const TraceRow& Simulator::step() noexcept {
   // (A free road, as on a cycle or a PnG trip, skips the sensor and the safety layers.)
   const bool traffic = !s.traffic.empty();
   const int truth = traffic ? nearest_ahead(others_, body_.x_m) : -1;
-  const RadarTarget lead =
+  const RadarTarget measured =
       traffic ? radar_.measure(ctl.radar, t_s_, prev_dt_s_, body_.x_m, v0, s.traffic, others_, truth) : RadarTarget{};
+  // A lead lost while still in the lane (dropout, occlusion, range) is predicted forward a while.
+  const int held = target_hold_.holding ? target_hold_.last.index : -1;
+  const bool held_left_lane = held >= 0 && !others_[static_cast<std::size_t>(held)].in_lane;
+  const RadarTarget lead =
+      traffic ? held_target(ctl.target_hold, measured, held_left_lane, v0, prev_dt_s_, target_hold_) : measured;
   const double gap_start = truth >= 0 ? others_[static_cast<std::size_t>(truth)].x_m - body_.x_m : kInf;
   const double v_lead_start = truth >= 0 ? others_[static_cast<std::size_t>(truth)].v_mps : 0.0;
 

@@ -8,7 +8,11 @@
 ///
 /// SafeHandover (the default): ACC whenever Table II says so, and also as soon as a detected
 /// lead needs it: the deceleration needed to reach d_des, (v - V_lead)^2 / (2 (d - d_des)),
-/// passes engage_decel, or the time to collision drops below engage_ttc, whatever d_logic says.
+/// passes engage_decel, or the time to collision drops below engage_ttc, whatever d_logic says;
+/// and, looking ahead, as soon as a braking lead (its filtered acceleration below
+/// -lead_braking_mps2) needs it: the deceleration that stops the ego d_0 behind where the lead
+/// will stop (needed_deceleration_mps2 with its acceleration) passes engage_decel. A lead that
+/// starts to brake is answered at once, not when the closing speed has built up.
 /// Back to cruise only when Table II says cruise, the need has fallen below half the threshold
 /// and the ACC's own reference is no lower than the cruise reference (the lead no longer
 /// constrains).
@@ -33,6 +37,7 @@ struct ModeSwitchParams {
   double d1_m = 2.0, d2_m = 2.0;
   double engage_decel_mps2 = 0.3;  ///< SafeHandover: needed deceleration that hands over to ACC
   double engage_ttc_s = 8.0;       ///< SafeHandover: time to collision that hands over to ACC
+  double lead_braking_mps2 = 0.3;  ///< SafeHandover: a lead decelerating harder is looked ahead at
 };
 
 struct ModeSwitchInput {
@@ -44,13 +49,15 @@ struct ModeSwitchInput {
   double set_speed_mps = 0.0;   ///< V_set = V_des of eq. 16-18
   double acc_reference_mps = 0.0;     ///< what the ACC law would command now
   double cruise_reference_mps = 0.0;  ///< what cruise would command now
+  double lead_accel_mps2 = 0.0;       ///< the sensor's (filtered) estimate, 0 when unknown
+  double standstill_gap_m = 2.0;      ///< d_0: how far behind a braking lead's stopping point to stop
 };
 
 struct ModeSwitchOutput {
   ControlMode mode = ControlMode::Cruise;
   double d_logic1_m = 0.0;
   double d_logic2_m = 0.0;
-  double needed_decel_mps2 = 0.0;  ///< to reach d_des (SafeHandover's criterion)
+  double needed_decel_mps2 = 0.0;  ///< to reach d_des, or to stop d_0 behind a braking lead (SafeHandover)
 };
 
 /// The mode for this step given the current one (the buffer row keeps it).

@@ -18,6 +18,7 @@
 #include "pgaccs/ctrl/pulse_glide.h"
 #include "pgaccs/ctrl/safety_supervisor.h"
 #include "pgaccs/ctrl/speed_pi.h"
+#include "pgaccs/ctrl/target_hold.h"
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/energy/electrical_loads.h"
 #include "pgaccs/plant/brake.h"
@@ -65,6 +66,7 @@ struct ControllerParams {
   double engage_time_s = 0.0;  ///< when the driver engages the system (infinity: never)
   OffBehaviour off_behaviour = OffBehaviour::Coast;
   RadarParams radar;
+  TargetHoldParams target_hold;  ///< a lost lead predicted forward for a while
   AccParams acc;
   AccAuthorityParams acc_authority;
   ModeSwitchParams mode_switch;

@@ -101,6 +101,7 @@ class Simulator {
   FollowPulseGlideState follow_png_;
   SupervisorState supervisor_;
   Radar radar_;
+  TargetHoldState target_hold_;
   ControlMode control_mode_ = ControlMode::Cruise;
   std::vector<OtherVehicleState> others_;
   double last_accel_mps2_ = 0.0;
