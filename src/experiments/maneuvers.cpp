@@ -64,14 +64,6 @@ VariantOutcome outcome_of(const Summary& s, double end_speed_mps, double end_gap
   return o;
 }
 
-VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb) {
-  Simulator sim(with_safety_layers(s, warning, driver, aeb));
-  while (!sim.done()) (void)sim.step();
-  const int lead = nearest_ahead(sim.traffic_states(), sim.body_state().x_m);
-  const double gap = lead >= 0 ? sim.traffic_states()[static_cast<std::size_t>(lead)].x_m - sim.body_state().x_m : kNaN;
-  return outcome_of(sim.summary(), sim.body_state().v_mps, gap);
-}
-
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 nlohmann::json variant_json(const VariantOutcome& v) {
@@ -118,6 +110,16 @@ void judge(ManeuverResult& r) {
 }
 
 }  // namespace
+
+VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb, double* max_car_jerk_mps3) {
+  Simulator sim(with_safety_layers(s, warning, driver, aeb));
+  double jerk = 0.0;
+  while (!sim.done()) jerk = std::max(jerk, std::abs(sim.step().jerk_mps3));
+  if (max_car_jerk_mps3) *max_car_jerk_mps3 = jerk;
+  const int lead = nearest_ahead(sim.traffic_states(), sim.body_state().x_m);
+  const double gap = lead >= 0 ? sim.traffic_states()[static_cast<std::size_t>(lead)].x_m - sim.body_state().x_m : kNaN;
+  return outcome_of(sim.summary(), sim.body_state().v_mps, gap);
+}
 
 Scenario with_safety_layers(const Scenario& s, bool warning, bool driver, bool aeb) {
   Scenario out = s;

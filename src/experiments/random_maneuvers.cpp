@@ -173,34 +173,6 @@ Drawn body(const std::string& cls, Random& r) {
                                fmt::join(random_maneuver_classes(), ", ")));
 }
 
-// The bare ACC's run, with the car's own largest per-step jerk.
-VariantOutcome run_bare(const Scenario& s, double& max_jerk) {
-  Simulator sim(with_safety_layers(s, false, false, false));
-  max_jerk = 0.0;
-  while (!sim.done()) max_jerk = std::max(max_jerk, std::abs(sim.step().jerk_mps3));
-  const Summary& sum = sim.summary();
-  VariantOutcome o;
-  o.contact = sum.collision;
-  o.impact_speed_mps = sum.impact_speed_mps;
-  o.min_gap_m = sum.min_gap_m;
-  o.min_ttc_s = sum.min_ttc_s;
-  o.warned = !std::isnan(sum.first_warning_time_s);
-  o.peak_decel_mps2 = sum.peak_decel_mps2;
-  return o;
-}
-
-VariantOutcome run_all_layers(const Scenario& s) {
-  Simulator sim(with_safety_layers(s, true, true, true));
-  while (!sim.done()) (void)sim.step();
-  const Summary& sum = sim.summary();
-  VariantOutcome o;
-  o.contact = sum.collision;
-  o.impact_speed_mps = sum.impact_speed_mps;
-  o.min_gap_m = sum.min_gap_m;
-  o.warned = !std::isnan(sum.first_warning_time_s);
-  return o;
-}
-
 std::string num(double v, const char* spec = "{:.3f}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string();
 }
@@ -250,7 +222,7 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
     const std::string name = fmt::format("random_{}_{}.toml", o.seed, i);
     const Scenario s = load_scenario_text(text, name, data_root()).scenario;
     r.threat = classify_threat(s);
-    r.acc = run_bare(s, r.max_car_jerk_mps3);
+    r.acc = run_variant(s, false, false, false, &r.max_car_jerk_mps3);
     const bool inside = r.threat.inside();
     std::vector<std::string> misses;
     if (inside && r.acc.contact) {
@@ -259,7 +231,7 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
     if (!inside) {
       // Beyond the authority: where the bare ACC cannot avoid the contact, a warning must come and
       // the layers must lower the impact (a car that copes needs no alarm).
-      r.all = run_all_layers(s);
+      r.all = run_variant(s, true, true, true);
       if (r.acc.contact && !r.all.warned) misses.push_back("beyond the authority, a contact without a warning");
       if (r.acc.contact && r.all.contact && !(r.all.impact_speed_mps < r.acc.impact_speed_mps - 1e-9)) {
         misses.push_back("the driver and AEB do not lower the impact speed");

@@ -449,6 +449,16 @@ void read_vehicle_file_into(const std::string& path, VehicleDraft& d) {
   t.finish();
 }
 
+// [[from_s, to_s], ...]: ascending, each non-empty, none overlapping the one before.
+std::vector<std::array<double, 2>> time_intervals(TomlSection& t, const std::string& key) {
+  std::vector<std::array<double, 2>> out = t.pairs(key, Range::closed(0.0, 1e7), Range::closed(0.0, 1e7));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!(out[i][1] > out[i][0])) t.fail_item(key, fmt::format("{}[{}]", key, i), "must be [from_s, to_s] with to_s > from_s");
+    if (i > 0 && out[i][0] < out[i - 1][1]) t.fail_item(key, fmt::format("{}[{}]", key, i), "overlaps the interval before it");
+  }
+  return out;
+}
+
 SpeedProfile profile_from_pairs(const std::vector<std::array<double, 2>>& pairs, double scale) {
   std::vector<double> ts, vs;
   for (const auto& p : pairs) {
@@ -606,6 +616,12 @@ void read_controller(TomlSection c, Scenario& s) {
     p.finish();
   }
   {
+    TomlSection p = c.section("driver_override");
+    ctl.driver_override.accelerator_mps2 = p.pairs("accelerator_mps2", Range::closed(0.0, 1e7), Range::closed(0.0, 10.0));
+    ctl.driver_override.throttle_inhibit_s = time_intervals(p, "throttle_inhibit_s");
+    p.finish();
+  }
+  {
     TomlSection p = c.section("target_hold");
     ctl.target_hold.hold_time_s = p.number("hold_time_s", ctl.target_hold.hold_time_s, Range::closed(0.0, 10.0));
     p.finish();
@@ -674,15 +690,7 @@ void read_traffic(TomlSection& top, Scenario& s) {
     const auto profile = v.pairs("speed_profile_kmh", Range::closed(0.0, 1e7), Range::closed(0.0, 400.0));
     if (profile.empty()) v.fail("speed_profile_kmh", "is required: [[t_s, v_kmh], ...]");
     o.speed = profile_from_pairs(profile, 1.0 / kKmhPerMps);
-    o.visible_s = v.pairs("visible_s", Range::closed(0.0, 1e7), Range::closed(0.0, 1e7));
-    for (std::size_t i = 0; i < o.visible_s.size(); ++i) {
-      if (!(o.visible_s[i][1] > o.visible_s[i][0])) {
-        v.fail_item("visible_s", fmt::format("visible_s[{}]", i), "must be [from_s, to_s] with to_s > from_s");
-      }
-      if (i > 0 && o.visible_s[i][0] < o.visible_s[i - 1][1]) {
-        v.fail_item("visible_s", fmt::format("visible_s[{}]", i), "overlaps the interval before it");
-      }
-    }
+    o.visible_s = time_intervals(v, "visible_s");
     v.accept("gap_m");
     const toml::node* gap = v.node("gap_m");
     if (!gap) v.fail("gap_m", "is required: metres (bumper to bumper) ahead of the ego at entry, or \"d_des\"");

@@ -125,6 +125,7 @@ void Simulator::reset() {
   supervisor_ = {};
   radar_.reset(s.controller.radar, s.dt_s);
   target_hold_ = {};
+  driver_override_ = {};
   control_mode_ = ControlMode::Cruise;
   start_traffic(s.traffic, 0.0, others_);
   last_accel_mps2_ = last_cmd_mps2_ = 0.0;
@@ -411,8 +412,14 @@ const TraceRow& Simulator::step() noexcept {
   const AuthorityLimits authority = ctl.acc_authority.iso15622 && traffic
                                         ? acc_limits_at(ctl.acc_authority, v0)
                                         : AuthorityLimits{ctl.pi.decel_max_mps2, ctl.pi.accel_max_mps2, kInf};
-  const Command cmd = engaged ? command_engaged(lead, set_speed, cycle_ref, authority, v0, a_slide, dt)
-                              : command_off(set_speed, v0, a_slide, dt);
+  Command cmd = engaged ? command_engaged(lead, set_speed, cycle_ref, authority, v0, a_slide, dt)
+                        : command_off(set_speed, v0, a_slide, dt);
+  if (engaged && ctl.driver_override.any()) {
+    // The driver's pedals over the system: the accelerator's demand wins beyond the authority.
+    const DriverOverrideOutput o = apply_driver_override(ctl.driver_override, t_s_, cmd.accel_mps2, a_slide, driver_override_);
+    if (o.pedal_overrides) pi_ = {};  // the system's integral must not wind up under the driver's foot
+    cmd.accel_mps2 = o.accel_cmd_mps2;
+  }
 
   // The safety layers: take-over request, driver, AEB.
   const SupervisorInput sup_in{lead.detected,

@@ -156,3 +156,47 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
   }
   EXPECT_LE(contacts["latency_noise"], std::max(1, inside["latency_noise"] / 20));
 }
+
+TEST(DriverOverride, TheAcceleratorOverridesTheAccAndTheAccTakesBackWhenReleased) {
+  // Following a lead at 20 m/s at d_des; the driver presses for 1.2 m/s^2 from 5 to 7 s.
+  const std::string text =
+      "[simulation]\ndt_s = 0.01\nstop_time_s = 30\n[start]\nspeed_kmh = 72\n[controller]\nset_speed_kmh = 90\n"
+      "[controller.driver_override]\naccelerator_mps2 = [[5.0, 1.2], [7.0, 0.0]]\n"
+      "[[traffic]]\nname = \"lead\"\ngap_m = \"d_des\"\nspeed_profile_kmh = [[0, 72]]\n";
+  const Scenario s = load_scenario_text(text, "override.toml", repo_path("scenarios")).scenario;
+  Simulator sim(s);
+  double min_cmd_pressed = 1e9, min_gap_after = 1e9, max_cmd_before = -1e9;
+  while (!sim.done()) {
+    const TraceRow& row = sim.step();
+    if (row.t_s > 5.0 + 1e-9 && row.t_s < 7.0 - 1e-9) min_cmd_pressed = std::min(min_cmd_pressed, row.accel_cmd_mps2);
+    if (row.t_s < 5.0) max_cmd_before = std::max(max_cmd_before, row.accel_cmd_mps2);
+    if (row.t_s > 7.0) min_gap_after = std::min(min_gap_after, row.gap_m);
+  }
+  (void)max_cmd_before;
+  const Summary& r = sim.summary();
+  EXPECT_FALSE(r.collision);
+  EXPECT_GE(min_cmd_pressed, 1.2 - 1e-9) << "the driver's demand did not win";
+  EXPECT_GT(min_gap_after, 5.0);
+  EXPECT_LT(min_gap_after, 2.0 + 1.5 * 20.0) << "the press closed no gap";
+}
+
+TEST(DriverOverride, AThrottleInhibitAllowsNoPropulsion) {
+  const std::string text =
+      "[simulation]\ndt_s = 0.01\nstop_time_s = 10\n[start]\nspeed_kmh = 36\n[controller]\nset_speed_kmh = 72\n"
+      "[controller.driver_override]\nthrottle_inhibit_s = [[2.0, 6.0]]\n";
+  const Scenario s = load_scenario_text(text, "inhibit.toml", repo_path("scenarios")).scenario;
+  Simulator sim(s);
+  double max_inhibited = -1e9, v_in = 0.0, v_out = 0.0, max_after = -1e9;
+  while (!sim.done()) {
+    const TraceRow& row = sim.step();
+    if (row.t_s > 2.0 + 1e-9 && row.t_s < 6.0 - 1e-9) {
+      max_inhibited = std::max(max_inhibited, row.accel_cmd_mps2);
+      if (v_in == 0.0) v_in = row.v_mps;
+      v_out = row.v_mps;
+    }
+    if (row.t_s > 6.5) max_after = std::max(max_after, row.accel_cmd_mps2);
+  }
+  EXPECT_LT(max_inhibited, 0.0) << "no more than coasting";
+  EXPECT_LT(v_out, v_in) << "the car coasts while gas is disabled";
+  EXPECT_GT(max_after, 0.5) << "and accelerates again after";
+}

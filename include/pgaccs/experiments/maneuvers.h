@@ -55,6 +55,11 @@ struct VariantOutcome {
   double peak_decel_mps2 = 0.0;
 };
 
+/// Runs a scenario with the given layers; `max_car_jerk_mps3`, if given, gets the car's own largest
+/// per-step jerk.
+[[nodiscard]] VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb,
+                                         double* max_car_jerk_mps3 = nullptr);
+
 struct ManeuverResult {
   ManeuverFile file;
   std::string name;

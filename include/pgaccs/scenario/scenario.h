@@ -13,6 +13,7 @@
 #include "pgaccs/ctrl/acc_authority.h"
 #include "pgaccs/ctrl/cycle_driver.h"
 #include "pgaccs/ctrl/drive_brake_split.h"
+#include "pgaccs/ctrl/driver_override.h"
 #include "pgaccs/ctrl/follow_pulse_glide.h"
 #include "pgaccs/ctrl/mode_switch.h"
 #include "pgaccs/ctrl/pulse_glide.h"
@@ -67,6 +68,7 @@ struct ControllerParams {
   OffBehaviour off_behaviour = OffBehaviour::Coast;
   RadarParams radar;
   TargetHoldParams target_hold;  ///< a lost lead predicted forward for a while
+  DriverOverrideParams driver_override;  ///< the driver's accelerator and a throttle inhibit
   AccParams acc;
   AccAuthorityParams acc_authority;
   ModeSwitchParams mode_switch;

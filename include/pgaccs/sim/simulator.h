@@ -102,6 +102,7 @@ class Simulator {
   SupervisorState supervisor_;
   Radar radar_;
   TargetHoldState target_hold_;
+  DriverOverrideState driver_override_;
   ControlMode control_mode_ = ControlMode::Cruise;
   std::vector<OtherVehicleState> others_;
   double last_accel_mps2_ = 0.0;
