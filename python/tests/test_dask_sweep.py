@@ -121,3 +121,17 @@ def test_scheduler_addresses_are_checked_before_any_work(tmp_path):
         assert message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
         assert not out.exists(), address
         assert time.time() - t0 < 20
+
+
+def test_a_hostile_sweep_path_reaches_the_dask_runner_as_a_name(tmp_path):
+    # The sweep file in a folder whose name is shell syntax: the Dask runner (a Python child) gets
+    # it as one argument and refuses the unreachable scheduler by name; nothing runs in a shell.
+    folder = tmp_path / "it's; touch PWNED; '"
+    folder.mkdir()
+    (folder / "trip.toml").write_text("[simulation]\nstop_time_s = 1\n")
+    spec = folder / "sweep.toml"
+    spec.write_text('scenario = "trip.toml"\n[[axis]]\nkey = "vehicle.mass_kg"\nvalues = [1300]\n')
+    r = subprocess.run([CLI, "sweep", str(spec), "--out", str(folder / "out"), "--scheduler",
+                        f"tcp://127.0.0.1:{free_port()}"], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert r.returncode == 2 and "no Dask scheduler answered" in r.stderr, r.stderr
+    assert not (tmp_path / "PWNED").exists()
