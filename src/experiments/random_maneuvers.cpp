@@ -40,12 +40,13 @@ struct Profile {
   double last_t() const { return points.back().first; }
   double last_v() const { return points.back().second; }
   // From the last point, change speed to v at |a| (then hold).
+  // Points at least 0.01 s apart, so that they stay strictly rising as the file writes them (1 ms).
   void ramp_to(double v, double a) {
     const double dv = v - last_v();
     if (std::abs(dv) < 1e-9) return;
-    at(last_t() + std::abs(dv) / a, v);
+    at(last_t() + std::max(std::abs(dv) / a, 0.01), v);
   }
-  void hold(double s) { at(last_t() + s, last_v()); }
+  void hold(double s) { at(last_t() + std::max(s, 0.01), last_v()); }
   std::string toml() const {
     std::string out = "[";
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -220,7 +221,16 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
     r.maneuver_class = from[i % from.size()];
     const std::string text = random_maneuver_toml(o.seed, i, o.classes);
     const std::string name = fmt::format("random_{}_{}.toml", o.seed, i);
-    const Scenario s = load_scenario_text(text, name, data_root()).scenario;
+    Scenario s;
+    try {
+      s = load_scenario_text(text, name, data_root()).scenario;
+    } catch (const InputError& e) {
+      // A generator fault, not a safety result: reported as a failure with its file, never lost.
+      r.toml = text;
+      r.verdict = fmt::format("the generator made an invalid scenario: {}", e.what());
+      ++done;
+      return;
+    }
     r.threat = classify_threat(s);
     r.acc = run_variant(s, false, false, false, &r.max_car_jerk_mps3);
     const bool inside = r.threat.inside();

@@ -122,7 +122,9 @@ TEST(SafetyResume, NoZeroCommandWhileTheLeadPullsAway) {
 }
 
 TEST(RandomManeuvers, SameSeedSameScenarioAndEveryClassLoads) {
-  for (std::uint64_t i = 0; i < 2 * random_maneuver_classes().size(); ++i) {
+  // Scenario 22374 of seed 1 once had two profile points 0.4 ms apart, equal as written.
+  EXPECT_NO_THROW((void)load_scenario_text(random_maneuver_toml(1, 22374), "r.toml", repo_path("scenarios")));
+  for (std::uint64_t i = 0; i < 2000; ++i) {
     const std::string a = random_maneuver_toml(7, i), b = random_maneuver_toml(7, i);
     EXPECT_EQ(a, b);
     EXPECT_NO_THROW((void)load_scenario_text(a, "r.toml", repo_path("scenarios"))) << a;
