@@ -115,9 +115,12 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
 
 // A [table] or [[array]] header from its '[' at `i`: its name may hold only bare-key characters,
 // dots, spaces and quoted parts (toml++ 3.3 reaches an assertion on `[@[`).
-void check_table_header(const std::string& text, std::size_t i, const std::string& name) {
+// Returns the index of the header's last ']', or npos when it is not closed on its line (toml++
+// reports that one itself).
+std::size_t check_table_header(const std::string& text, std::size_t i, const std::string& name) {
   std::size_t j = i + 1;
-  if (j < text.size() && text[j] == '[') ++j;
+  const bool array = j < text.size() && text[j] == '[';
+  if (array) ++j;
   for (; j < text.size() && text[j] != ']' && text[j] != '\n'; ++j) {
     const char c = text[j];
     if (c == '"' || c == '\'') {
@@ -130,6 +133,9 @@ void check_table_header(const std::string& text, std::size_t i, const std::strin
       fail_at(name, text, j, "a [table] header's name may hold only letters, digits, '_', '-', '.' and quoted parts");
     }
   }
+  if (j >= text.size() || text[j] != ']') return std::string::npos;
+  if (array) return j + 1 < text.size() && text[j + 1] == ']' ? j + 1 : std::string::npos;
+  return j;
 }
 
 void check_toml_text(const std::string& text, const std::string& name) {
@@ -138,6 +144,7 @@ void check_toml_text(const std::string& text, const std::string& name) {
   int depth = 0;           // of [] and {} outside strings: a '[' opens a header only at depth 0
   std::string open;        // the brackets open outside strings, innermost last: a closer must match
   char previous = '\n';    // the last character outside strings and spaces
+  bool assigned = false;   // this line already has its '=' (outside brackets)
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     const auto starts = [&](const char* t) { return text.compare(i, std::char_traits<char>::length(t), t) == 0; };
@@ -146,6 +153,8 @@ void check_toml_text(const std::string& text, const std::string& name) {
         if (c == '\n') {
           in = In::Code;
           line_start = true;
+          previous = '\n';
+          if (depth == 0) assigned = false;
         }
         continue;
       case In::Basic:
@@ -178,6 +187,7 @@ void check_toml_text(const std::string& text, const std::string& name) {
     if (c == '\n') {
       line_start = true;
       previous = '\n';
+      if (depth == 0) assigned = false;
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
@@ -189,16 +199,34 @@ void check_toml_text(const std::string& text, const std::string& name) {
       continue;
     }
     if (line_start && depth == 0 && c == '[') {
-      check_table_header(text, i, name);
+      const std::size_t end = check_table_header(text, i, name);
       std::size_t j = i + 1;
       if (j < text.size() && text[j] == '[') ++j;
       while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
       if (j >= text.size() || text[j] == '#' || text[j] == ']' || text[j] == '\n' || text[j] == '\r' || text[j] == '=') {
         fail_at(name, text, i, "a [table] header needs a name");
       }
+      if (end != std::string::npos) {
+        // The header is checked whole (its quoted parts included): carry on after it.
+        i = end;
+        line_start = false;
+        previous = ']';
+        continue;
+      }
     }
     const bool at_line_start = line_start;
     line_start = false;
+    if (c == '=' && depth == 0) {
+      // One key = value a line: a second '=' (`dt_s = 0.a1='...`) is refused here, before toml++
+      // 3.3 reaches TOML_UNREACHABLE in its error path on what follows.
+      if (assigned) fail_at(name, text, i, "a second '=' on one line: one key = value a line");
+      assigned = true;
+    }
+    if ((c == '[' || c == '{') && !at_line_start && std::string_view("=[{,").find(previous) == std::string_view::npos) {
+      // An array or inline table opens a value; one right after a value (`x = -u0["""...`) is refused
+      // here, before toml++ 3.3 reaches TOML_UNREACHABLE in its error path on what follows.
+      fail_at(name, text, i, fmt::format("'{}' right after '{}': an array or table must start a value", c, previous));
+    }
     if (c == '[' || c == '{') {
       ++depth;
       open.push_back(c);
@@ -212,7 +240,10 @@ void check_toml_text(const std::string& text, const std::string& name) {
       if (!open.empty()) open.pop_back();
       if (depth > 0) --depth;
     }
-    if ((c == '"' || c == '\'') && !at_line_start && std::string_view("=[{,.").find(previous) == std::string_view::npos) {
+    // A '.' joins the parts of a key; in a value (after the '=', or inside brackets) it never
+    // comes before a string.
+    const std::string_view opens_string = assigned || depth > 0 ? std::string_view("=[{,") : std::string_view("=[{,.");
+    if ((c == '"' || c == '\'') && !at_line_start && opens_string.find(previous) == std::string_view::npos) {
       // A string starts a value or a key; one right after a value (`x = 1'...`) is refused here,
       // before toml++ 3.3 reaches an assertion on what follows.
       fail_at(name, text, i, fmt::format("a quote right after '{}': a string must start a value or a key", previous));
