@@ -1,14 +1,55 @@
 #pragma once
 // Helpers shared by the tests: shipped scenarios and small scenarios built in code.
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/sim/simulator.h"
 
+extern "C" char** environ;
+
 namespace pgaccs::test {
+
+/// The CLI with these arguments, started as an argument vector (no shell), from `cwd` (empty: here),
+/// stdout to /dev/null and stderr to `stderr_path`; its exit code, or -1 if a signal ended it.
+inline int run_cli_argv(const std::vector<std::string>& args, const std::string& stderr_path = "/dev/null",
+                        const std::string& cwd = {}) {
+  std::vector<std::string> argv{PGACCS_CLI_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> p;
+  for (std::string& a : argv) p.push_back(a.data());
+  p.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, PGACCS_CLI_PATH, &fa, nullptr, p.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Words of a test's argument text (split at spaces; the tests' paths hold none; '' is the empty word).
+inline std::vector<std::string> words(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) out.push_back(w == "''" ? std::string() : w);
+  return out;
+}
 
 inline std::string repo_path(const std::string& rel) { return std::string(PGACCS_SOURCE_DIR) + "/" + rel; }
 

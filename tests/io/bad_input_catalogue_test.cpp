@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "test_util.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -49,15 +51,13 @@ TEST_P(BadInput, ExitsTwoNamesTheKeyAndWritesNothing) {
   fs::create_directories(work);
   const fs::path out = work / "out", err = work / "stderr.txt";
   const std::string file = input.filename().string();
-  const std::string verb = input.extension() == ".csv"  ? " cycle "
-                           : file.rfind("sweep_", 0) == 0 ? " sweep "
-                                                          : " run ";
+  const std::string verb = input.extension() == ".csv"  ? "cycle"
+                           : file.rfind("sweep_", 0) == 0 ? "sweep"
+                                                          : "run";
   // Run from the catalogue's directory so that messages name the file as a user would see it.
-  const std::string cmd = "cd '" + kDir.string() + "' && " + PGACCS_CLI_PATH + verb + "'" + input.filename().string() +
-                          "' --out '" + out.string() + "' > /dev/null 2> '" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
+  const int code = pgaccs::test::run_cli_argv({verb, file, "--out", out.string()}, err.string(), kDir.string());
   const std::string message = slurp(err);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << cmd << "\n" << message;
+  EXPECT_EQ(code, 2) << verb << " " << file << "\n" << message;
   EXPECT_NE(message.find(expect), std::string::npos) << "expected '" << expect << "' in: " << message;
   const bool names_a_data_file = expect.find(".toml") != std::string::npos || expect.find(".csv") != std::string::npos ||
                                  message.find("data/") != std::string::npos;

@@ -13,6 +13,7 @@
 #include "pgaccs/io/optimize_file.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/scenario/drive_cycle.h"
+#include "test_util.h"
 
 using namespace pgaccs;
 namespace fs = std::filesystem;
@@ -137,11 +138,7 @@ TEST_F(BadInput, MotorMapMustBeAFullGrid) {
 TEST_F(BadInput, CliExitsWithTwoAndLeavesNoOutput) {
   const std::string path = write("s.toml", kStop + "[vehicle]\nmass_kg = -1\n");
   const fs::path out = dir_ / "out";
-  const std::string cmd =
-      std::string(PGACCS_CLI_PATH) + " run " + path + " --out " + out.string() + " 2> " + (dir_ / "err.txt").string();
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(test::run_cli_argv({"run", path, "--out", out.string()}, (dir_ / "err.txt").string()), 2);
   EXPECT_FALSE(fs::exists(out));
   std::ifstream err(dir_ / "err.txt");
   const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
@@ -151,11 +148,8 @@ TEST_F(BadInput, CliExitsWithTwoAndLeavesNoOutput) {
 }
 
 TEST_F(BadInput, CliRejectsBadOptionsWithTwo) {
-  const int status = std::system((std::string(PGACCS_CLI_PATH) + " cycle NEDC --dt -1 > /dev/null 2>&1").c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2);
-  const int unknown = std::system((std::string(PGACCS_CLI_PATH) + " cycle WLTP > /dev/null 2>&1").c_str());
-  EXPECT_EQ(WEXITSTATUS(unknown), 2);
+  EXPECT_EQ(test::run_cli_argv({"cycle", "NEDC", "--dt", "-1"}), 2);
+  EXPECT_EQ(test::run_cli_argv({"cycle", "WLTP"}), 2);
 }
 
 TEST_F(BadInput, OptimizeFileSharesMustAddUpAndTheTripMustBePnG) {
@@ -229,13 +223,12 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
   };
   for (const auto& c : cases) {
     const fs::path out = work / "out", err = work / "err.txt";
-    const std::string cmd = std::string(PGACCS_CLI_PATH) + " " + c.args +
-                            (c.args.find("--out") == std::string::npos && c.args.rfind("frob", 0) != 0 ? " --out " + out.string() : "") +
-                            " > /dev/null 2> " + err.string();
-    const int status = std::system(cmd.c_str());
+    std::vector<std::string> args = test::words(c.args);
+    if (c.args.find("--out") == std::string::npos && c.args.rfind("frob", 0) != 0) args.insert(args.end(), {"--out", out.string()});
+    const int code = test::run_cli_argv(args, err.string());
     std::ifstream in(err);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << c.args << ": " << text;
+    EXPECT_EQ(code, 2) << c.args << ": " << text;
     EXPECT_NE(text.find(c.fragment), std::string::npos) << c.args << ": " << text;
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << c.args << ": " << text;
     EXPECT_FALSE(fs::exists(out)) << c.args;

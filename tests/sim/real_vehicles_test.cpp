@@ -177,10 +177,7 @@ TEST(Cycles, FollowedWithinTheRegulationsTolerance) {
   EXPECT_GT(simulate(s, ro).summary.cycle_tolerance_violation_s, 5.0);
 }
 
-int run_cli(const std::string& args) {
-  const int status = std::system((std::string(PGACCS_CLI_PATH) + " " + args + " > /dev/null 2>&1").c_str());
-  return WEXITSTATUS(status);
-}
+int run_cli(const std::string& args) { return pgaccs::test::run_cli_argv(pgaccs::test::words(args)); }
 
 TEST(Validate, LibraryAgainstEpaIsStableAndHonest) {
   ValidationOptions o;

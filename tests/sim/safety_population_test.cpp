@@ -35,6 +35,25 @@ Scenario braking_lead(double v_mps, double gap_m, double decel_mps2, const std::
   return load_scenario_text(text, "braking_lead.toml", repo_path("scenarios")).scenario;
 }
 
+// The bare ACC's speed when the lead is lost (t in (from, to)) and its highest speed until it is seen again.
+struct DropoutSpeeds {
+  double at_loss_mps = -1.0, max_mps = 0.0;
+  bool collision = false;
+};
+DropoutSpeeds speeds_during_dropout(const Scenario& s, double from_s, double to_s) {
+  Simulator sim(with_safety_layers(s, false, false, false));
+  DropoutSpeeds d;
+  while (!sim.done()) {
+    const TraceRow& row = sim.step();
+    if (row.t_s > from_s && row.t_s < to_s) {
+      if (d.at_loss_mps < 0.0) d.at_loss_mps = row.v_mps;
+      d.max_mps = std::max(d.max_mps, row.v_mps);
+    }
+  }
+  d.collision = sim.summary().collision;
+  return d;
+}
+
 Summary run_bare(const Scenario& s) {
   Simulator sim(with_safety_layers(s, false, false, false));
   while (!sim.done()) (void)sim.step();
@@ -75,30 +94,14 @@ TEST(SafetyTargetHold, ALeadLostWhileBrakingIsHeldAndTheCarDoesNotAccelerate) {
   // The dropout: following at 18.7 m/s below a set speed of 25, the lead brakes at 3 m/s^2
   // and vanishes for 1.5 s as it does.
   const Scenario s = braking_lead(18.7, 32.0, 3.0, "visible_s = [[0.0, 2.2], [3.7, 1000000.0]]\n", 25.0);
-  Simulator sim(with_safety_layers(s, false, false, false));
-  double v_at_loss = -1.0, v_max_lost = 0.0;
-  while (!sim.done()) {
-    const TraceRow& row = sim.step();
-    if (row.t_s > 2.2 && row.t_s < 3.7) {
-      if (v_at_loss < 0.0) v_at_loss = row.v_mps;
-      v_max_lost = std::max(v_max_lost, row.v_mps);
-    }
-  }
-  EXPECT_LE(v_max_lost, v_at_loss + 1e-9) << "accelerated towards a lead it could not see";
-  EXPECT_FALSE(sim.summary().collision);
+  const DropoutSpeeds held = speeds_during_dropout(s, 2.2, 3.7);
+  EXPECT_LE(held.max_mps, held.at_loss_mps + 1e-9) << "accelerated towards a lead it could not see";
+  EXPECT_FALSE(held.collision);
   // With the hold off the same car speeds up during the dropout (what the first version did).
   Scenario off = s;
   off.controller.target_hold.hold_time_s = 0.0;
-  Simulator sim_off(with_safety_layers(off, false, false, false));
-  double v_max_off = 0.0, v_loss_off = -1.0;
-  while (!sim_off.done()) {
-    const TraceRow& row = sim_off.step();
-    if (row.t_s > 2.2 && row.t_s < 3.7) {
-      if (v_loss_off < 0.0) v_loss_off = row.v_mps;
-      v_max_off = std::max(v_max_off, row.v_mps);
-    }
-  }
-  EXPECT_GT(v_max_off, v_loss_off + 0.05);
+  const DropoutSpeeds free = speeds_during_dropout(off, 2.2, 3.7);
+  EXPECT_GT(free.max_mps, free.at_loss_mps + 0.05);
 }
 
 TEST(SafetyResume, NoZeroCommandWhileTheLeadPullsAway) {
@@ -167,14 +170,12 @@ TEST(DriverOverride, TheAcceleratorOverridesTheAccAndTheAccTakesBackWhenReleased
       "[[traffic]]\nname = \"lead\"\ngap_m = \"d_des\"\nspeed_profile_kmh = [[0, 72]]\n";
   const Scenario s = load_scenario_text(text, "override.toml", repo_path("scenarios")).scenario;
   Simulator sim(s);
-  double min_cmd_pressed = 1e9, min_gap_after = 1e9, max_cmd_before = -1e9;
+  double min_cmd_pressed = 1e9, min_gap_after = 1e9;
   while (!sim.done()) {
     const TraceRow& row = sim.step();
     if (row.t_s > 5.0 + 1e-9 && row.t_s < 7.0 - 1e-9) min_cmd_pressed = std::min(min_cmd_pressed, row.accel_cmd_mps2);
-    if (row.t_s < 5.0) max_cmd_before = std::max(max_cmd_before, row.accel_cmd_mps2);
     if (row.t_s > 7.0) min_gap_after = std::min(min_gap_after, row.gap_m);
   }
-  (void)max_cmd_before;
   const Summary& r = sim.summary();
   EXPECT_FALSE(r.collision);
   EXPECT_GE(min_cmd_pressed, 1.2 - 1e-9) << "the driver's demand did not win";
