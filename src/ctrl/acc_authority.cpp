@@ -1,6 +1,7 @@
 #include "pgaccs/ctrl/acc_authority.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pgaccs {
 
@@ -11,12 +12,24 @@ AuthorityLimits acc_limits_at(const AccAuthorityParams& p, double speed_mps) noe
           lerp(p.jerk_max_low_mps3, p.jerk_max_high_mps3)};
 }
 
+double comfort_stop_decel_mps2(double jerk_max_mps3, double speed_mps) noexcept {
+  return std::sqrt(2.0 * jerk_max_mps3 * std::max(speed_mps, 0.0));
+}
+
 double apply_limits(const AuthorityLimits& l, double accel_cmd_mps2, double previous_cmd_mps2, double dt_s) noexcept {
-  double a = std::clamp(accel_cmd_mps2, l.accel_min_mps2, l.accel_max_mps2);
-  // Deceleration may only grow at jerk_max: below the previous command and below zero.
-  const double floor = std::min(previous_cmd_mps2, 0.0) - l.jerk_max_mps3 * dt_s;
-  if (a < 0.0 && a < floor) a = std::max(a, std::min(floor, 0.0));
-  return a;
+  return limit_jerk(std::clamp(accel_cmd_mps2, l.accel_min_mps2, l.accel_max_mps2), previous_cmd_mps2, l.jerk_max_mps3,
+                    dt_s);
+}
+
+double limit_jerk(double accel_cmd_mps2, double previous_cmd_mps2, double jerk_max_mps3, double dt_s) noexcept {
+  const double step = jerk_max_mps3 * dt_s;
+  if (accel_cmd_mps2 >= previous_cmd_mps2) return std::min(accel_cmd_mps2, previous_cmd_mps2 + step);
+  if (accel_cmd_mps2 >= 0.0 || previous_cmd_mps2 <= 0.0) return std::max(accel_cmd_mps2, previous_cmd_mps2 - step);
+  // Braking asked for while still accelerating: the acceleration is cut faster by as much
+  // deceleration as is asked (all of it at once for a demand as large as it), then the
+  // deceleration grows at jerk_max.
+  const double cut = std::max(previous_cmd_mps2 - step + accel_cmd_mps2, 0.0);
+  return std::max(accel_cmd_mps2, std::min(cut, previous_cmd_mps2 - step));
 }
 
 }  // namespace pgaccs

@@ -69,4 +69,18 @@ ModeSwitchOutput next_mode(const ModeSwitchParams& p, const ModeSwitchInput& in,
   return out;
 }
 
+ControlMode with_release_dwell(const ModeSwitchParams& p, ControlMode current, ControlMode proposed, double dt_s,
+                               double& due_s) noexcept {
+  if (p.strategy != ModeSwitchStrategy::SafeHandover || current != ControlMode::Acc || proposed != ControlMode::Cruise) {
+    due_s = 0.0;
+    return proposed;
+  }
+  due_s += dt_s;
+  if (due_s >= p.release_time_s - 1e-12) {
+    due_s = 0.0;
+    return proposed;
+  }
+  return current;
+}
+
 }  // namespace pgaccs

@@ -145,7 +145,9 @@ KinematicThreat classify_threat(const Scenario& s) {
     // What the tyres can give on this road bounds any authority (mu g).
     const double grip = s.road.tyre.friction_coefficient * s.vehicle.body.gravity_mps2;
     const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
-    const double delay = ctl.radar.latency_s;
+    // A controller acts on what its sensor has told it: from the first control step after the event
+    // (one step), plus the measurement's age.
+    const double delay = ctl.radar.latency_s + s.dt_s;
     const double need = least_decel(jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m, delay);
     // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
     // grip) applied from the threat's start plus the sensor's latency avoids contact.

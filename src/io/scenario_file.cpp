@@ -594,6 +594,7 @@ void read_controller(TomlSection c, Scenario& s) {
     a.accel_max_high_mps2 = p.number("accel_max_high_mps2", a.accel_max_high_mps2, Range::left_open(0.0, 20.0));
     a.jerk_max_low_mps3 = p.number("jerk_max_low_mps3", a.jerk_max_low_mps3, Range::left_open(0.0, 1000.0));
     a.jerk_max_high_mps3 = p.number("jerk_max_high_mps3", a.jerk_max_high_mps3, Range::left_open(0.0, 1000.0));
+    a.comfort_stop = p.boolean("comfort_stop", a.comfort_stop);
     p.finish();
   }
   {
@@ -613,6 +614,7 @@ void read_controller(TomlSection c, Scenario& s) {
     m.engage_decel_mps2 = p.number("engage_decel_mps2", m.engage_decel_mps2, Range::left_open(0.0, 10.0));
     m.engage_ttc_s = p.number("engage_ttc_s", m.engage_ttc_s, Range::closed(0.0, 100.0));
     m.lead_braking_mps2 = p.number("lead_braking_mps2", m.lead_braking_mps2, Range::closed(0.0, 10.0));
+    m.release_time_s = p.number("release_time_s", m.release_time_s, Range::closed(0.0, 60.0));
     p.finish();
   }
   {
@@ -637,6 +639,14 @@ void read_controller(TomlSection c, Scenario& s) {
     // With noise, an unfiltered difference of lead speeds would be all noise: 0.5 s by default.
     const double filter_default = (r.range_noise_m > 0.0 || r.range_rate_noise_mps > 0.0) ? 0.5 : r.accel_filter_time_s;
     r.accel_filter_time_s = p.number("accel_filter_time_s", filter_default, Range::closed(0.0, 10.0));
+    // With noise, a Kalman tracker (docs/safety.md); without, the exact difference of lead speeds.
+    static const std::map<std::string, LeadTracking> kTracking{{"difference", LeadTracking::Difference},
+                                                               {"kalman", LeadTracking::Kalman}};
+    const LeadTracking tracking_default =
+        (r.range_noise_m > 0.0 || r.range_rate_noise_mps > 0.0) ? LeadTracking::Kalman : r.tracking;
+    r.tracking = kTracking.at(p.string("tracker", name_of(kTracking, tracking_default), {"difference", "kalman"}));
+    r.tracker_jerk_mps3 = p.number("tracker_jerk_mps3", r.tracker_jerk_mps3, Range::closed(0.01, 1000.0));
+    r.latency_compensation = p.boolean("latency_compensation", r.latency_compensation);
     p.finish();
   }
   {

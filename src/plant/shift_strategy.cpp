@@ -33,6 +33,7 @@ int efficient_gear(const GearboxParams& g, const MotorParams& m, const ShiftInpu
   int best = 0, strongest = current;
   double best_power = std::numeric_limits<double>::infinity();
   double strongest_force = -1.0;
+  bool strongest_at_limit = true;
   double current_power = std::numeric_limits<double>::infinity();
   for (int gear = 1; gear <= g.gear_count(); ++gear) {
     if (overspeeds(g, m, gear, in)) continue;
@@ -50,7 +51,12 @@ int efficient_gear(const GearboxParams& g, const MotorParams& m, const ShiftInpu
     }
     const double deliverable =
         std::abs(wheel_torque_Nm(g, gear, std::copysign(limit, torque))) / in.wheel_radius_m;
-    if (deliverable > strongest_force) {
+    // At full demand the car is accelerating: a gear at the rev limit would lose its torque within
+    // the dwell (torque on, off, on as the motor crosses its maximum speed), so it is not the strongest.
+    constexpr double kRevHeadroom = 0.98;
+    const bool at_limit = w > kRevHeadroom * m.speed_max_radps;
+    if ((strongest_at_limit && !at_limit) || (at_limit == strongest_at_limit && deliverable > strongest_force)) {
+      strongest_at_limit = at_limit;
       strongest_force = deliverable;
       strongest = gear;
     }

@@ -32,8 +32,6 @@ void Radar::reset(const RadarParams& p, double dt_s) {
   head_ = filled_ = 0;
   rng_.seed(p.seed);
   have_spare_ = false;
-  prev_index_ = -1;
-  prev_lead_speed_mps_ = accel_estimate_mps2_ = 0.0;
 }
 
 double Radar::gaussian() noexcept {
@@ -50,7 +48,7 @@ double Radar::gaussian() noexcept {
   return r * std::cos(2.0 * 3.14159265358979323846 * u2);
 }
 
-RadarTarget Radar::measure(const RadarParams& p, double t_s, double dt_s, double ego_x_m, double ego_v_mps,
+RadarTarget Radar::measure(const RadarParams& p, double t_s, double ego_x_m, double ego_v_mps,
                            const std::vector<OtherVehicle>& vehicles,
                            const std::vector<OtherVehicleState>& others, int nearest) noexcept {
   RadarTarget m;
@@ -70,20 +68,15 @@ RadarTarget Radar::measure(const RadarParams& p, double t_s, double dt_s, double
     m = filled_ == line_.size() ? line_[head_] : RadarTarget{};
   }
   if (m.detected) {
+    // The lead speed is the ego's speed when the measurement was made plus the measured range rate:
+    // the noise of the range rate is the noise of the lead speed.
     if (p.range_noise_m > 0.0) m.gap_m = std::max(0.0, m.gap_m + p.range_noise_m * gaussian());
-    if (p.range_rate_noise_mps > 0.0) m.range_rate_mps += p.range_rate_noise_mps * gaussian();
-    if (delay_steps_ > 0 || p.range_rate_noise_mps > 0.0) m.lead_speed_mps = std::max(0.0, ego_v_mps + m.range_rate_mps);
-    if (m.index == prev_index_) {
-      const double raw = (m.lead_speed_mps - prev_lead_speed_mps_) / dt_s;
-      const double k = p.accel_filter_time_s > 0.0 ? dt_s / (p.accel_filter_time_s + dt_s) : 1.0;
-      accel_estimate_mps2_ += k * (raw - accel_estimate_mps2_);
-    } else {
-      accel_estimate_mps2_ = 0.0;
+    if (p.range_rate_noise_mps > 0.0) {
+      const double noise = p.range_rate_noise_mps * gaussian();
+      m.range_rate_mps += noise;
+      m.lead_speed_mps = std::max(0.0, m.lead_speed_mps + noise);
     }
-    m.lead_accel_mps2 = accel_estimate_mps2_;
   }
-  prev_index_ = m.detected ? m.index : -1;
-  prev_lead_speed_mps_ = m.lead_speed_mps;
   return m;
 }
 

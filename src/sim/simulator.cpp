@@ -124,11 +124,13 @@ void Simulator::reset() {
   follow_png_ = {};
   supervisor_ = {};
   radar_.reset(s.controller.radar, s.dt_s);
+  lead_tracker_.reset(s.controller.radar, s.dt_s);
   target_hold_ = {};
   driver_override_ = {};
   control_mode_ = ControlMode::Cruise;
+  release_due_s_ = 0.0;
   start_traffic(s.traffic, 0.0, others_);
-  last_accel_mps2_ = last_cmd_mps2_ = 0.0;
+  last_accel_mps2_ = last_cmd_mps2_ = ramp_from_mps2_ = 0.0;
   first_step_ = true;
   prev_dt_s_ = s.dt_s;
   off_speed_mps_ = s.initial_speed_mps;
@@ -188,7 +190,8 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
   mode_in.standstill_gap_m = ctl.acc.standstill_gap_m;
   mode_in.acc_reference_mps = acc_ref.v_mps;
   mode_in.cruise_reference_mps = cruise_ref;
-  control_mode_ = next_mode(ctl.mode_switch, mode_in, control_mode_).mode;
+  control_mode_ = with_release_dwell(ctl.mode_switch, control_mode_, next_mode(ctl.mode_switch, mode_in, control_mode_).mode,
+                                     dt, release_due_s_);
 
   SpeedPiParams pi = ctl.pi;
   if (control_mode_ == ControlMode::Acc) {
@@ -196,6 +199,10 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
     png_.engaged = false;
     if (ctl.acc_authority.iso15622) {
       c.limits = authority;
+      const double a_max = -c.limits.accel_min_mps2, j = c.limits.jerk_max_mps3;
+      if (ctl.acc_authority.comfort_stop && v0 * 2.0 * j < a_max * a_max) {
+        c.limits.accel_min_mps2 = -comfort_stop_decel_mps2(j, v0);  // into the stop at jerk_max
+      }
       pi.decel_max_mps2 = c.limits.accel_min_mps2;
       pi.accel_max_mps2 = c.limits.accel_max_mps2;
     } else {
@@ -229,7 +236,8 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
     c.mode = ActiveMode::ConstantSpeed;
     c.ref = {set_speed, 0.0};
   }
-  if (c.mode != ActiveMode::Acc) c.limits = {pi.decel_max_mps2, pi.accel_max_mps2, kInf};
+  // Cruise under an ISO 15622 ACC is held to the same jerk (a hand-over must not jump).
+  if (c.mode != ActiveMode::Acc) c.limits = {pi.decel_max_mps2, pi.accel_max_mps2, authority.jerk_max_mps3};
   const SpeedPiOutput out = step_speed_pi(pi, {c.ref.v_mps, v0, c.ref.accel_mps2}, dt, pi_);
   c.accel_mps2 = out.accel_cmd_mps2;
   c.saturated = out.saturated;
@@ -240,7 +248,9 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
       c.accel_mps2 = std::min(c.accel_mps2, v0 > 0.0 ? -ctl.acc.final_stop_decel_mps2 : 0.0);
       pi_.integral_m = std::min(pi_.integral_m, 0.0);
     }
-    c.accel_mps2 = apply_limits(c.limits, c.accel_mps2, last_cmd_mps2_, dt);
+    c.accel_mps2 = apply_limits(c.limits, c.accel_mps2, ramp_from_mps2_, dt);
+  } else {
+    c.accel_mps2 = limit_jerk(c.accel_mps2, ramp_from_mps2_, c.limits.jerk_max_mps3, dt);
   }
   return c;
 }
@@ -387,7 +397,9 @@ const TraceRow& Simulator::step() noexcept {
   const bool traffic = !s.traffic.empty();
   const int truth = traffic ? nearest_ahead(others_, body_.x_m) : -1;
   const RadarTarget measured =
-      traffic ? radar_.measure(ctl.radar, t_s_, prev_dt_s_, body_.x_m, v0, s.traffic, others_, truth) : RadarTarget{};
+      traffic ? lead_tracker_.update(ctl.radar, radar_.measure(ctl.radar, t_s_, body_.x_m, v0, s.traffic, others_, truth),
+                                     prev_dt_s_, body_.x_m, v0)
+              : RadarTarget{};
   // A lead lost while still in the lane (dropout, occlusion, range) is predicted forward a while.
   const int held = target_hold_.holding ? target_hold_.last.index : -1;
   const bool held_left_lane = held >= 0 && !others_[static_cast<std::size_t>(held)].in_lane;
@@ -453,6 +465,9 @@ const TraceRow& Simulator::step() noexcept {
     act.torque_Nm *= moved.wheel_N / act.wheel_N;
     act.wheel_N = moved.wheel_N;
   }
+  // The command's jerk ramp goes on from what the car did when it could not do what it was asked
+  // (torque, power or grip): a command that ran ahead would make the car jump when the limit goes.
+  ramp_from_mps2_ = act.torque_limited || act.battery_limited || act.hydraulic_saturated ? moved.accel_mps2 : accel_cmd;
 
   // Electrical side, at the step's mean shaft speed so that the energy books close exactly.
   const double v_mean = moved.distance_m / dt;

@@ -125,8 +125,77 @@ TEST(AccAuthority, DecelerationGrowsAtMostAtTheJerkLimit) {
     a = next;
   }
   EXPECT_DOUBLE_EQ(a, -3.5);
-  EXPECT_DOUBLE_EQ(apply_limits(l, 1.0, -3.5, 0.01), 1.0);  // relaxing is immediate
-  EXPECT_DOUBLE_EQ(apply_limits(l, 5.0, 0.0, 0.01), 2.0);
+  // Releasing the brake and building acceleration are held to the same jerk (comfort).
+  EXPECT_DOUBLE_EQ(apply_limits(l, 1.0, -3.5, 0.01), -3.5 + 0.025);
+  EXPECT_DOUBLE_EQ(apply_limits(l, 5.0, 0.0, 0.01), 0.025);
+  EXPECT_DOUBLE_EQ(apply_limits(l, 5.0, 1.99, 0.01), 2.0);
+}
+
+TEST(AccAuthority, TheCommandsJerkIsBoundedBothWaysExceptToCutDriveForBraking) {
+  // Any sequence of demands: every step within +-j dt, except where braking is asked while the
+  // command is still positive, where the positive part may go faster by the braking asked.
+  const double j = 2.5, dt = 0.02;
+  double a = 0.0;
+  std::uint64_t x = 12345;
+  for (int k = 0; k < 20000; ++k) {
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double demand = -6.0 + 10.0 * static_cast<double>(x >> 11) * 0x1.0p-53;
+    const double next = limit_jerk(demand, a, j, dt);
+    ASSERT_LE(next, a + j * dt + 1e-12);
+    if (demand < 0.0 && a > 0.0) {
+      // cut at most by what braking asks (and to no less than a - j dt, when that is below zero)
+      ASSERT_GE(next, std::min(std::max(0.0, a - j * dt + demand), a - j * dt) - 1e-12);
+    } else {
+      ASSERT_GE(next, a - j * dt - 1e-12);
+    }
+    // It moves towards the demand, never past it.
+    ASSERT_TRUE((next >= a && next <= std::max(demand, a)) || (next <= a && next >= std::min(demand, a)));
+    a = next;
+  }
+  // A demand as large as the command cuts it at once; a mild one only a little faster.
+  EXPECT_DOUBLE_EQ(limit_jerk(-3.5, 1.5, j, dt), 0.0);
+  EXPECT_NEAR(limit_jerk(-0.1, 1.5, j, dt), 1.5 - 0.05 - 0.1, 1e-12);
+}
+
+TEST(AccAuthority, TheComfortStopReleasesTheBrakeAtTheJerkLimitIntoStandstill) {
+  // Braking along a = -sqrt(2 j v) the deceleration falls at exactly j: da/dt = j (closed form).
+  const double j = 5.0;
+  EXPECT_DOUBLE_EQ(comfort_stop_decel_mps2(j, 0.0), 0.0);
+  EXPECT_NEAR(comfort_stop_decel_mps2(j, 1.225), 3.5, 1e-3);  // where a 3.5 m/s^2 stop starts releasing
+  double v = 1.0, a_prev = comfort_stop_decel_mps2(j, v), x = 0.0;
+  const double dt = 1e-4;
+  while (v > 0.0) {
+    const double a = comfort_stop_decel_mps2(j, v);
+    if (v > 1e-3) {
+      EXPECT_LE(a_prev - a, j * dt * 1.01);  // (the last steps of a discrete stop aside)
+    }
+    const double v1 = std::max(0.0, v - a * dt);
+    x += 0.5 * (v + v1) * dt;
+    v = v1;
+    a_prev = a;
+  }
+  // The stopping distance: integral of v dv / sqrt(2 j v) = (2/3) v0^1.5 / sqrt(2 j).
+  EXPECT_NEAR(x, 2.0 / 3.0 / std::sqrt(2.0 * j), 2e-3);
+}
+
+TEST(ModeSwitch, HandsBackToCruiseOnlyAfterTheReleaseDwell) {
+  ModeSwitchParams p;
+  p.release_time_s = 1.0;
+  double due = 0.0;
+  ControlMode m = ControlMode::Acc;
+  for (int k = 0; k < 49; ++k) m = with_release_dwell(p, m, ControlMode::Cruise, 0.02, due);
+  EXPECT_EQ(m, ControlMode::Acc);  // 0.98 s
+  m = with_release_dwell(p, m, ControlMode::Cruise, 0.02, due);
+  EXPECT_EQ(m, ControlMode::Cruise);
+  // A break restarts the clock; engaging ACC is never delayed.
+  m = ControlMode::Acc;
+  for (int k = 0; k < 40; ++k) m = with_release_dwell(p, m, ControlMode::Cruise, 0.02, due);
+  m = with_release_dwell(p, m, ControlMode::Acc, 0.02, due);
+  for (int k = 0; k < 40; ++k) m = with_release_dwell(p, m, ControlMode::Cruise, 0.02, due);
+  EXPECT_EQ(m, ControlMode::Acc);
+  EXPECT_EQ(with_release_dwell(p, ControlMode::Cruise, ControlMode::Acc, 0.02, due), ControlMode::Acc);
+  p.strategy = ModeSwitchStrategy::PaperTableII;  // the paper's switch has no dwell
+  EXPECT_EQ(with_release_dwell(p, ControlMode::Acc, ControlMode::Cruise, 0.02, due), ControlMode::Cruise);
 }
 
 TEST(Threat, NeededDecelerationClosedForms) {

@@ -197,7 +197,7 @@ TEST(Sensor, LatencyDelaysTheMeasurementAndNoiseIsSeeded) {
   for (int k = 0; k < 200; ++k) {
     const double t = k * s.dt_s;
     truth.push_back(detect_lead(s.controller.radar, t, 0.0, 0.0, s.traffic, states).gap_m);
-    const RadarTarget m = radar.measure(s.controller.radar, t, s.dt_s, 0.0, 0.0, s.traffic, states);
+    const RadarTarget m = radar.measure(s.controller.radar, t, 0.0, 0.0, s.traffic, states);
     if (k >= 30) {
       ASSERT_TRUE(m.detected);
       EXPECT_NEAR(m.gap_m, truth[static_cast<std::size_t>(k - 30)], 1e-9) << k;

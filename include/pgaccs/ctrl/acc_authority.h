@@ -19,6 +19,9 @@ struct AccAuthorityParams {
   double accel_max_high_mps2 = 2.0;
   double jerk_max_low_mps3 = 5.0;
   double jerk_max_high_mps3 = 2.5;
+  /// Release the brake into the stop at jerk_max (comfort_stop_decel_mps2), as production
+  /// stop-and-go systems do, instead of ending a stop with a jump of the whole deceleration.
+  bool comfort_stop = true;
 };
 
 struct AuthorityLimits {
@@ -27,12 +30,25 @@ struct AuthorityLimits {
   double jerk_max_mps3 = 1e9;    ///< largest rate at which deceleration may grow
 };
 
+/// The comfort stop's largest deceleration at this speed: sqrt(2 j v), the deceleration from which
+/// a release at jerk j ends at zero just as the car stops (it costs (2/3) v^1.5 / sqrt(2 j) - v^2 /
+/// (2 a) of extra stopping distance, 7 cm from 3.5 m/s^2 at 5 m/s^3).
+[[nodiscard]] double comfort_stop_decel_mps2(double jerk_max_mps3, double speed_mps) noexcept;
+
 /// Limits at this speed (linear between the low and high speeds).
 [[nodiscard]] AuthorityLimits acc_limits_at(const AccAuthorityParams& p, double speed_mps) noexcept;
 
-/// A command within [accel_min, accel_max] whose deceleration grows no faster than jerk_max
-/// from the previous command (relaxing it is immediate).
+/// A command within [accel_min, accel_max] whose rate of change from the previous command is at
+/// most jerk_max (limit_jerk).
 [[nodiscard]] double apply_limits(const AuthorityLimits& l, double accel_cmd_mps2, double previous_cmd_mps2,
                                   double dt_s) noexcept;
+
+/// The command's rate of change bounded by jerk_max both ways: ISO 15622 bounds the growth of
+/// deceleration; the same bound on releasing the brake and on building up acceleration is for
+/// comfort (production systems ramp both). One exception, for safety: when braking is asked for,
+/// an acceleration still being commanded is cut to zero at once (ISO 15622 bounds only the
+/// deceleration's jerk), and the deceleration then grows at jerk_max.
+[[nodiscard]] double limit_jerk(double accel_cmd_mps2, double previous_cmd_mps2, double jerk_max_mps3,
+                                double dt_s) noexcept;
 
 }  // namespace pgaccs

@@ -15,7 +15,9 @@
 /// starts to brake is answered at once, not when the closing speed has built up.
 /// Back to cruise only when Table II says cruise, the need has fallen below half the threshold
 /// and the ACC's own reference is no lower than the cruise reference (the lead no longer
-/// constrains).
+/// constrains), and only once that has held for release_time_s: a noisy radar's need flickers
+/// around the thresholds, and a hand-back during a brake would throw away the deceleration built
+/// up at the jerk limit.
 
 #include <cstdint>
 
@@ -38,6 +40,7 @@ struct ModeSwitchParams {
   double engage_decel_mps2 = 0.3;  ///< SafeHandover: needed deceleration that hands over to ACC
   double engage_ttc_s = 8.0;       ///< SafeHandover: time to collision that hands over to ACC
   double lead_braking_mps2 = 0.3;  ///< SafeHandover: a lead decelerating harder is looked ahead at
+  double release_time_s = 1.0;     ///< SafeHandover: how long cruise must be due before ACC hands back
 };
 
 struct ModeSwitchInput {
@@ -63,5 +66,10 @@ struct ModeSwitchOutput {
 /// The mode for this step given the current one (the buffer row keeps it).
 [[nodiscard]] ModeSwitchOutput next_mode(const ModeSwitchParams& p, const ModeSwitchInput& in,
                                          ControlMode current) noexcept;
+
+/// SafeHandover's release dwell: ACC hands back to cruise only after next_mode has asked for it
+/// for release_time_s without a break. `due_s` is the time it has been asked for (state).
+[[nodiscard]] ControlMode with_release_dwell(const ModeSwitchParams& p, ControlMode current, ControlMode proposed,
+                                             double dt_s, double& due_s) noexcept;
 
 }  // namespace pgaccs

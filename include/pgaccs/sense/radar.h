@@ -3,8 +3,8 @@
 /// Forward range sensor (model spec §3.6): the nearest visible vehicle ahead in the ego lane within
 /// d_max gives the gap d and the lead speed; none means free road. Optionally the measurement is
 /// late (latency) and noisy (seeded Gaussian noise on range and range rate); the lead's speed is
-/// the ego's speed plus the measured range rate, and its acceleration is the filtered difference
-/// of successive lead speeds.
+/// the ego's speed at the measurement plus the measured range rate. What the controller gets is
+/// the lead tracker's estimate made from these (sense/lead_tracker.h).
 
 #include <cstdint>
 #include <random>
@@ -13,6 +13,9 @@
 #include "pgaccs/scenario/traffic.h"
 
 namespace pgaccs {
+
+/// How the lead tracker estimates the lead (sense/lead_tracker.h).
+enum class LeadTracking : std::uint8_t { Difference, Kalman };
 
 struct RadarParams {
   double range_max_m = 200.0;  ///< d_max (paper: 200 m)
@@ -23,6 +26,11 @@ struct RadarParams {
   /// Time constant of the first-order filter on the lead's acceleration (0: the raw difference
   /// of successive lead speeds, exact without noise).
   double accel_filter_time_s = 0.0;
+  LeadTracking tracking = LeadTracking::Difference;
+  /// The Kalman tracker's process noise: white jerk of spectral density j^2 x 1 s.
+  double tracker_jerk_mps3 = 5.0;
+  /// Predict the track forward over the measurement's age (latency_s) to the present.
+  bool latency_compensation = true;
 };
 
 struct RadarTarget {
@@ -32,7 +40,7 @@ struct RadarTarget {
   double lead_x_m = 0.0;
   double lead_speed_mps = 0.0;
   double range_rate_mps = 0.0;  ///< d' = V_lead - v_ego
-  double lead_accel_mps2 = 0.0;  ///< estimate, 0 until two measurements of the same target
+  double lead_accel_mps2 = 0.0;  ///< the tracker's estimate (the raw measurement has none)
 };
 
 /// The truth: nearest visible in-lane vehicle ahead within range, at time t.
@@ -40,14 +48,14 @@ struct RadarTarget {
                                       const std::vector<OtherVehicle>& vehicles,
                                       const std::vector<OtherVehicleState>& others) noexcept;
 
-/// The sensor with its memory (latency line, noise generator, acceleration filter). Sized once
-/// by reset(); measure() allocates nothing.
+/// The sensor with its memory (latency line, noise generator). Sized once by reset(); measure()
+/// allocates nothing. It returns the raw measurement, latency_s old.
 class Radar {
  public:
   void reset(const RadarParams& p, double dt_s);
   /// @param nearest the nearest in-lane vehicle ahead (true positions), if the caller knows it;
   ///        when it is visible it is the one the sensor sees, without a second search
-  [[nodiscard]] RadarTarget measure(const RadarParams& p, double t_s, double dt_s, double ego_x_m, double ego_v_mps,
+  [[nodiscard]] RadarTarget measure(const RadarParams& p, double t_s, double ego_x_m, double ego_v_mps,
                                     const std::vector<OtherVehicle>& vehicles,
                                     const std::vector<OtherVehicleState>& others, int nearest = -1) noexcept;
 
@@ -58,8 +66,6 @@ class Radar {
   std::mt19937_64 rng_;
   bool have_spare_ = false;
   double spare_ = 0.0;
-  int prev_index_ = -1;
-  double prev_lead_speed_mps_ = 0.0, accel_estimate_mps2_ = 0.0;
 };
 
 }  // namespace pgaccs

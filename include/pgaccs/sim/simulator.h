@@ -11,6 +11,7 @@
 
 #include "pgaccs/scenario/scenario.h"
 #include "pgaccs/sim/summary.h"
+#include "pgaccs/sense/lead_tracker.h"
 #include "pgaccs/sim/trace.h"
 
 namespace pgaccs {
@@ -101,12 +102,15 @@ class Simulator {
   FollowPulseGlideState follow_png_;
   SupervisorState supervisor_;
   Radar radar_;
+  LeadTracker lead_tracker_;
   TargetHoldState target_hold_;
   DriverOverrideState driver_override_;
   ControlMode control_mode_ = ControlMode::Cruise;
+  double release_due_s_ = 0.0;  // how long the mode switch has asked to hand back to cruise
   std::vector<OtherVehicleState> others_;
   double last_accel_mps2_ = 0.0;
   double last_cmd_mps2_ = 0.0;
+  double ramp_from_mps2_ = 0.0;  // where the jerk ramp of the next command starts
   double prev_dt_s_ = 0.01;
   double off_speed_mps_ = 0.0;  // the speed a driver holds with the system off
   bool taken_over_ = false;     // the driver or the AEB has the car: the system stays off
