@@ -278,8 +278,10 @@ int random_maneuvers(const RandomManeuverOptions& given, const Common& c, const 
                  k["inside"].get<int>(), k["inside_contacts"].get<int>(), k["beyond"].get<int>(), k["beyond_warned"].get<int>(),
                  k["beyond_contacts_bare"].get<int>(), k["beyond_contacts_all_layers"].get<int>(), k["failed"].get<int>());
     }
-    fmt::print("{} of {} random scenarios pass (seed {}); largest per-step jerk of the car {:.1f} m/s^3; wrote {}{}\n",
+    fmt::print("{} of {} random scenarios pass (seed {}); largest per-step jerk of the car {:.1f} m/s^3, {:.2f} m/s^3 "
+               "over the authority's outside the allowances; wrote {}{}\n",
                results.size() - static_cast<std::size_t>(failed), results.size(), o.seed, j["max_car_jerk_mps3"].get<double>(),
+               j["car_jerk_excess_mps3"].get<double>(),
                c.out_dir, failed ? fmt::format(" (a reproducer per failure in {})", out_file(c.out_dir, "failures")) : "");
   }
   return failed == 0 ? 0 : 1;

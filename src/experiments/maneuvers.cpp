@@ -111,11 +111,36 @@ void judge(ManeuverResult& r) {
 
 }  // namespace
 
-VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb, double* max_car_jerk_mps3) {
+VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb, CarJerk* jerk) {
   Simulator sim(with_safety_layers(s, warning, driver, aeb));
-  double jerk = 0.0;
-  while (!sim.done()) jerk = std::max(jerk, std::abs(sim.step().jerk_mps3));
-  if (max_car_jerk_mps3) *max_car_jerk_mps3 = jerk;
+  CarJerk j;
+  TraceRow prev;
+  bool first = true;
+  const ControllerParams& ctl = s.controller;
+  while (!sim.done()) {
+    const TraceRow& r = sim.step();
+    if (sim.summary().collision) continue;  // a contact ends the comfort question (not the run)
+    j.max_mps3 = std::max(j.max_mps3, std::abs(r.jerk_mps3));
+    if (!first && ctl.acc_authority.iso15622 && !s.traffic.empty()) {
+      const bool standstill = r.v_mps == 0.0 || prev.v_mps == 0.0 || r.action == Action::Hold || prev.action == Action::Hold;
+      const bool band = (r.action == Action::Slide) != (prev.action == Action::Slide);
+      const bool drive_cut = prev.accel_cmd_mps2 > 0.0 && r.accel_cmd_mps2 < prev.accel_cmd_mps2;
+      // The motor at its torque, power or speed limit: the car does what the plant can.
+      const bool plant_limited = r.torque_limited || prev.torque_limited;
+      // Pulse-and-glide switches between pulse and glide at once: that is the law (the paper's).
+      const bool png_switch = r.png_phase != prev.png_phase;
+      // Into or out of the slide band the car's acceleration jumps by a_0 and by eq. 19's use of M
+      // where the car coasts with M_e.
+      const double a_slide = r.action == Action::Slide ? r.accel_mps2 : prev.accel_mps2;
+      const double mass_ratio = s.vehicle.body.equivalent_mass_kg() / s.vehicle.body.mass_kg;
+      const double band_jump = ctl.drive_brake.buffer_mps2 + std::abs(a_slide) * std::abs(mass_ratio - 1.0);
+      const double bound = acc_limits_at(ctl.acc_authority, prev.v_mps).jerk_max_mps3 + (band ? band_jump / s.dt_s : 0.0);
+      if (!standstill && !drive_cut && !plant_limited && !png_switch) j.excess_mps3 = std::max(j.excess_mps3, std::abs(r.jerk_mps3) - bound);
+    }
+    prev = r;
+    first = false;
+  }
+  if (jerk) *jerk = j;
   const int lead = nearest_ahead(sim.traffic_states(), sim.body_state().x_m);
   const double gap = lead >= 0 ? sim.traffic_states()[static_cast<std::size_t>(lead)].x_m - sim.body_state().x_m : kNaN;
   return outcome_of(sim.summary(), sim.body_state().v_mps, gap);

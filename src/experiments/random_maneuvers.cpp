@@ -232,7 +232,7 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
       return;
     }
     r.threat = classify_threat(s);
-    r.acc = run_variant(s, false, false, false, &r.max_car_jerk_mps3);
+    r.acc = run_variant(s, false, false, false, &r.car_jerk);
     const bool inside = r.threat.inside();
     std::vector<std::string> misses;
     if (inside && r.acc.contact) {
@@ -264,16 +264,16 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
 
 std::string random_maneuvers_csv(const std::vector<RandomManeuverResult>& results) {
   std::string out = "index,class,authority,needed_decel_mps2,authority_decel_mps2,threat_start_s,threat_gap_m,"
-                    "threat_ego_speed_kmh,pass,contact,impact_speed_kmh,min_gap_m,max_car_jerk_mps3,warned_all_layers,"
+                    "threat_ego_speed_kmh,pass,contact,impact_speed_kmh,min_gap_m,max_car_jerk_mps3,car_jerk_excess_mps3,warned_all_layers,"
                     "contact_all_layers,impact_all_layers_kmh,verdict\n";
   for (const RandomManeuverResult& r : results) {
     const bool inside = r.threat.inside();
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},\"{}\"\n", r.index, r.maneuver_class,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},{},\"{}\"\n", r.index, r.maneuver_class,
                        inside ? "inside" : "beyond",
                        r.threat.any ? (std::isfinite(r.threat.needed_decel_mps2) ? num(r.threat.needed_decel_mps2) : "inf") : "0",
                        num(r.threat.authority_decel_mps2), num(r.threat.start_time_s), num(r.threat.gap_m),
                        num(mps_to_kmh(r.threat.ego_speed_mps)), r.pass ? "pass" : "fail", r.acc.contact,
-                       num(mps_to_kmh(r.acc.impact_speed_mps), "{:.2f}"), num(r.acc.min_gap_m), num(r.max_car_jerk_mps3, "{:.1f}"),
+                       num(mps_to_kmh(r.acc.impact_speed_mps), "{:.2f}"), num(r.acc.min_gap_m), num(r.car_jerk.max_mps3, "{:.1f}"), num(r.car_jerk.excess_mps3, "{:.2f}"),
                        inside ? "" : (r.all.warned ? "1" : "0"), inside ? "" : (r.all.contact ? "1" : "0"),
                        inside ? "" : num(mps_to_kmh(r.all.impact_speed_mps), "{:.2f}"), r.verdict);
   }
@@ -287,7 +287,7 @@ nlohmann::json random_maneuvers_json(const std::vector<RandomManeuverResult>& re
     classes[name] = {{"scenarios", 0}, {"inside", 0}, {"inside_contacts", 0}, {"beyond", 0}, {"beyond_warned", 0},
                      {"beyond_contacts_bare", 0}, {"beyond_contacts_all_layers", 0}, {"failed", 0}};
   }
-  double max_jerk = 0.0;
+  double max_jerk = 0.0, max_excess = 0.0;
   for (const RandomManeuverResult& r : results) {
     nlohmann::json& c = classes[r.maneuver_class];
     count(c, "scenarios");
@@ -301,11 +301,13 @@ nlohmann::json random_maneuvers_json(const std::vector<RandomManeuverResult>& re
       if (r.all.contact) count(c, "beyond_contacts_all_layers");
     }
     if (!r.pass) count(c, "failed");
-    max_jerk = std::max(max_jerk, r.max_car_jerk_mps3);
+    max_jerk = std::max(max_jerk, r.car_jerk.max_mps3);
+    max_excess = std::max(max_excess, r.car_jerk.excess_mps3);
   }
   int failed = 0;
   for (const RandomManeuverResult& r : results) failed += r.pass ? 0 : 1;
-  return {{"scenarios", results.size()}, {"failed", failed}, {"classes", classes}, {"max_car_jerk_mps3", max_jerk}};
+  return {{"scenarios", results.size()}, {"failed", failed}, {"classes", classes}, {"max_car_jerk_mps3", max_jerk},
+          {"car_jerk_excess_mps3", max_excess}};
 }
 
 }  // namespace pgaccs

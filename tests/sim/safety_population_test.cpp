@@ -149,6 +149,8 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
     } else {
       ++beyond[r.maneuver_class];
     }
+    // The car's own jerk: within the authority's outside the documented allowances, in every class.
+    EXPECT_LE(r.car_jerk.excess_mps3, 1e-6) << r.maneuver_class << " " << r.index << "\n" << r.toml;
     // Noise and latency on the radar: a known miss (docs/safety.md), held below its present rate.
     if (r.maneuver_class == "latency_noise") continue;
     EXPECT_FALSE(r.threat.inside() && r.acc.contact)
@@ -159,7 +161,7 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
       EXPECT_GT(inside[c], 0) << c << ": no scenario inside the authority";
     }
   }
-  EXPECT_LE(contacts["latency_noise"], std::max(1, inside["latency_noise"] / 20));
+  EXPECT_LE(contacts["latency_noise"], std::max(1, inside["latency_noise"] / 100));
 }
 
 TEST(DriverOverride, TheAcceleratorOverridesTheAccAndTheAccTakesBackWhenReleased) {

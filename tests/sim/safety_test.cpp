@@ -148,6 +148,13 @@ TEST(SafeAcc, TheWholeManeuverSuitePasses) {
   const std::vector<ManeuverResult> results = run_maneuvers(maneuver_files(repo_path("scenarios/maneuvers")));
   EXPECT_GE(results.size(), 50u);
   for (const ManeuverResult& r : results) EXPECT_TRUE(r.pass) << r.name << ": " << r.verdict;
+  // And in every one the car's own per-step jerk stays within the authority's, outside the
+  // documented allowances (docs/safety.md, "Jerk"), while the bare ACC drives.
+  for (const std::string& f : maneuver_files(repo_path("scenarios/maneuvers"))) {
+    CarJerk j;
+    (void)run_variant(load_maneuver_file(f).scenario, false, false, false, &j);
+    EXPECT_LE(j.excess_mps3, 1e-6) << f;
+  }
 }
 
 TEST(Collision, EndsTheRunAtThePointOfContact) {

@@ -55,10 +55,18 @@ struct VariantOutcome {
   double peak_decel_mps2 = 0.0;
 };
 
-/// Runs a scenario with the given layers; `max_car_jerk_mps3`, if given, gets the car's own largest
-/// per-step jerk.
+/// The car's own per-step jerk (docs/safety.md, "Jerk"): its largest, and its largest excess over the
+/// ISO 15622 jerk at that speed outside the documented allowances (the standstill instant, a step
+/// into or out of the slide band of eq. 20, a cut of the drive for braking, the motor at a limit,
+/// a pulse-and-glide phase switch), until any contact.
+struct CarJerk {
+  double max_mps3 = 0.0;
+  double excess_mps3 = 0.0;
+};
+
+/// Runs a scenario with the given layers; `jerk`, if given, gets the car's own jerk.
 [[nodiscard]] VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb,
-                                         double* max_car_jerk_mps3 = nullptr);
+                                         CarJerk* jerk = nullptr);
 
 struct ManeuverResult {
   ManeuverFile file;

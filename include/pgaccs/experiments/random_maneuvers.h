@@ -34,7 +34,7 @@ struct RandomManeuverResult {
   KinematicThreat threat;
   VariantOutcome acc;     ///< the bare ACC
   VariantOutcome all;     ///< warning, driver model and AEB
-  double max_car_jerk_mps3 = 0.0;  ///< the bare ACC's largest per-step jerk of the car itself
+  CarJerk car_jerk;       ///< the bare ACC's car: its per-step jerk and excess over the allowances
   bool pass = false;
   std::string verdict;
 };
