@@ -62,6 +62,7 @@ double desired_gap_m(const AccParams& p, double lead_speed_mps) noexcept {
 
 SpeedSample acc_reference(const AccParams& p, const AccInput& in) noexcept {
   const double a_lead = p.lead_accel_feedforward ? in.lead_accel_mps2 : 0.0;
+  const double a_brake = std::isnan(in.lead_braking_accel_mps2) ? in.lead_accel_mps2 : in.lead_braking_accel_mps2;
   const double gap_error = in.gap_m - desired_gap_m(p, in.lead_speed_mps);
   if (p.law == AccLaw::PaperCth) {
     const double v = std::clamp(in.lead_speed_mps + gap_error / p.closing_time_s, 0.0, in.set_speed_mps);
@@ -80,7 +81,7 @@ SpeedSample acc_reference(const AccParams& p, const AccInput& in) noexcept {
     const double closing = in.ego_speed_mps - in.lead_speed_mps;
     const double e = gap_error - build_up_m(closing);
     Profile f = approach_profile(e, p.closing_time_s, approach_decel(e, closing, p.closing_time_s, plan_decel));
-    if (in.lead_speed_mps < 0.5 && in.lead_accel_mps2 <= p.lead_braking_threshold_mps2) {
+    if (in.lead_speed_mps < 0.5 && a_brake <= p.lead_braking_threshold_mps2) {
       // Standing behind a standing car: stay put unless the gap is worth closing (no creeping).
       // A lead that is pulling away is not standing: the ego follows it off at once (resume).
       const bool standing = in.ego_speed_mps < kStandingSpeed_mps;
@@ -91,7 +92,7 @@ SpeedSample acc_reference(const AccParams& p, const AccInput& in) noexcept {
     if (lower(follow, best, in)) best = follow;
     // A braking lead: stop d_0 behind where it will stop (its stopping point recedes at V_lead,
     // so that gap error changes at -v).
-    const double b = -in.lead_accel_mps2;
+    const double b = -a_brake;
     if (b > p.lead_braking_threshold_mps2 && in.lead_speed_mps > 0.0) {
       const double to_stop =
           in.gap_m + in.lead_speed_mps * in.lead_speed_mps / (2.0 * b) - p.standstill_gap_m - build_up_m(in.ego_speed_mps);

@@ -647,6 +647,7 @@ void read_controller(TomlSection c, Scenario& s) {
     r.tracking = kTracking.at(p.string("tracker", name_of(kTracking, tracking_default), {"difference", "kalman"}));
     r.tracker_jerk_mps3 = p.number("tracker_jerk_mps3", r.tracker_jerk_mps3, Range::closed(0.01, 1000.0));
     r.latency_compensation = p.boolean("latency_compensation", r.latency_compensation);
+    r.braking_caution_sigma = p.number("braking_caution_sigma", r.braking_caution_sigma, Range::closed(0.0, 10.0));
     p.finish();
   }
   {

@@ -88,6 +88,7 @@ RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measure
     m.gap_m = std::max(0.0, x_[0]);
     m.lead_speed_mps = std::max(0.0, x_[1]);
     m.lead_accel_mps2 = x_[2];
+    m.lead_accel_sigma_mps2 = std::sqrt(std::max(0.0, P_[2][2]));
   } else {
     if (same_track) {
       const double raw = (m.lead_speed_mps - prev_lead_speed_mps_) / dt_s;

@@ -173,8 +173,11 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
   Command c;
   // The ACC law's reference, for the mode switch and (in ACC) the controller.
   const double jerk = ctl.acc_authority.iso15622 ? authority.jerk_max_mps3 : 0.0;
-  const AccInput acc_in{lead.gap_m, lead.lead_speed_mps, lead.lead_accel_mps2, v0, set_speed,
+  AccInput acc_in{lead.gap_m, lead.lead_speed_mps, lead.lead_accel_mps2, v0, set_speed,
                         std::max(0.0, -last_cmd_mps2_), jerk, ctl.pi.kp_per_s};
+  // Whether the lead brakes: with a noisy radar, the cautious end of the tracker's uncertainty.
+  const double lead_braking_accel = lead.lead_accel_mps2 - ctl.radar.braking_caution_sigma * lead.lead_accel_sigma_mps2;
+  acc_in.lead_braking_accel_mps2 = lead_braking_accel;
   const SpeedSample acc_ref = lead.detected ? acc_reference(ctl.acc, acc_in) : SpeedSample{set_speed, 0.0};
   const bool png = ctl.cruise == CruiseMode::PulseAndGlide && !s.cycle;
   const double cruise_ref = png ? set_speed - ctl.pulse_glide.band_mps : set_speed;
@@ -184,7 +187,7 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
   mode_in.gap_m = lead.gap_m;
   mode_in.desired_gap_m = d_des;
   mode_in.lead_speed_mps = lead.lead_speed_mps;
-  mode_in.lead_accel_mps2 = lead.lead_accel_mps2;
+  mode_in.lead_accel_mps2 = lead_braking_accel;
   mode_in.ego_speed_mps = v0;
   mode_in.set_speed_mps = set_speed;
   mode_in.standstill_gap_m = ctl.acc.standstill_gap_m;

@@ -205,3 +205,29 @@ TEST(DriverOverride, AThrottleInhibitAllowsNoPropulsion) {
   EXPECT_LT(v_out, v_in) << "the car coasts while gas is disabled";
   EXPECT_GT(max_after, 0.5) << "and accelerates again after";
 }
+
+TEST(SafetyNoisyRadar, TheCautiousEndOfTheTrackAnswersAHardBrakeSooner) {
+  // A lead braking at 6 m/s^2 80 m ahead at 30 m/s, seen through 0.5 m and 0.3 m/s of noise: over
+  // ten noise seeds, taking the lead as braking at its estimate minus 2 sigma starts the ego's
+  // braking (command below -0.5 m/s^2) sooner on average than the estimate alone, and never later
+  // than 0.5 s after the lead.
+  double sooner = 0.0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    auto first_brake = [&](double sigma) {
+      Scenario s = braking_lead(30.0, 80.0, 6.0,
+                                fmt::format("[controller.radar]\nrange_noise_m = 0.5\nrange_rate_noise_mps = 0.3\n"
+                                            "seed = {}\nbraking_caution_sigma = {}\n", seed, sigma));
+      EXPECT_EQ(s.controller.radar.tracking, LeadTracking::Kalman);  // the default with noise
+      Simulator sim(with_safety_layers(s, false, false, false));
+      while (!sim.done()) {
+        const TraceRow& r = sim.step();
+        if (r.t_s > 2.0 && r.accel_cmd_mps2 < -0.5) return r.t_s - 2.0;
+      }
+      return 1e9;
+    };
+    const double cautious = first_brake(2.0), plain = first_brake(0.0);
+    EXPECT_LT(cautious, 0.5) << "seed " << seed;
+    sooner += plain - cautious;
+  }
+  EXPECT_GT(sooner / 10.0, 0.0);
+}

@@ -21,6 +21,7 @@
 /// state: the least constant deceleration that still stops it in time.
 
 #include <cstdint>
+#include <limits>
 
 #include "pgaccs/scenario/speed_profile.h"
 
@@ -58,6 +59,9 @@ struct AccInput {
   /// a + K_p (v_ref - v), so that a profile through the present state (v_ref = v) wins over a set
   /// speed at or just below v by its deceleration.
   double speed_gain_per_s = 1.0;
+  /// What the law takes as the lead's acceleration when it asks whether the lead brakes: NaN, the
+  /// estimate; with a noisy radar the cautious end of its uncertainty (docs/safety.md).
+  double lead_braking_accel_mps2 = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// d_des = d_0 + t_h V_lead.

@@ -31,6 +31,9 @@ struct RadarParams {
   double tracker_jerk_mps3 = 5.0;
   /// Predict the track forward over the measurement's age (latency_s) to the present.
   bool latency_compensation = true;
+  /// Whether the lead brakes is asked of its estimated acceleration minus this many standard
+  /// deviations of the estimate (Kalman tracker; the difference tracker has none).
+  double braking_caution_sigma = 2.0;
 };
 
 struct RadarTarget {
@@ -41,6 +44,7 @@ struct RadarTarget {
   double lead_speed_mps = 0.0;
   double range_rate_mps = 0.0;  ///< d' = V_lead - v_ego
   double lead_accel_mps2 = 0.0;  ///< the tracker's estimate (the raw measurement has none)
+  double lead_accel_sigma_mps2 = 0.0;  ///< its standard deviation (Kalman tracker; 0 otherwise)
 };
 
 /// The truth: nearest visible in-lane vehicle ahead within range, at time t.
