@@ -67,10 +67,13 @@ void LeadTracker::kalman_step(const RadarParams& p, const RadarTarget& m, double
 RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measured, double dt_s, double ego_x_m,
                                 double ego_speed_mps) noexcept {
   // The ego when the measurement was made: the same latency line as the radar's.
-  ego_line_[head_] = {ego_x_m, ego_speed_mps};
-  head_ = (head_ + 1) % ego_line_.size();
-  if (filled_ < ego_line_.size()) ++filled_;
-  const EgoSample then = filled_ == ego_line_.size() ? ego_line_[head_] : EgoSample{ego_x_m, ego_speed_mps};
+  EgoSample then{ego_x_m, ego_speed_mps};
+  if (delay_steps_ > 0) {
+    ego_line_[head_] = then;
+    if (++head_ == ego_line_.size()) head_ = 0;
+    if (filled_ < ego_line_.size()) ++filled_;
+    if (filled_ == ego_line_.size()) then = ego_line_[head_];
+  }
 
   RadarTarget m = measured;
   if (!m.detected) {

@@ -252,7 +252,7 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
       pi_.integral_m = std::min(pi_.integral_m, 0.0);
     }
     c.accel_mps2 = apply_limits(c.limits, c.accel_mps2, ramp_from_mps2_, dt);
-  } else {
+  } else if (c.limits.jerk_max_mps3 < kInf) {
     c.accel_mps2 = limit_jerk(c.accel_mps2, ramp_from_mps2_, c.limits.jerk_max_mps3, dt);
   }
   return c;
@@ -385,7 +385,11 @@ void Simulator::handle_contact(int truth, double gap_start_m, double v_lead_star
   }
 }
 
-const TraceRow& Simulator::step() noexcept {
+// Flattened: every block the step calls is inlined into it (with LTO, across files), so the
+// inliner's size budget no longer decides which small blocks pay a call (it did, and changed with
+// every feature: +6-10 % instructions from one session to the next). Same results bit for bit
+// (no contraction on baseline x86-64); Google Benchmark, docs/reliability.md.
+__attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   const Scenario& s = scenario_;
   const VehicleParams& veh = s.vehicle;
   const ControllerParams& ctl = s.controller;

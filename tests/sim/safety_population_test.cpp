@@ -141,27 +141,19 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
   o.count = env ? std::strtoull(env, nullptr, 10) : 2700;
   o.seed = 20261217;
   const std::vector<RandomManeuverResult> results = run_random_maneuvers(o);
-  std::map<std::string, int> inside, contacts, beyond;
+  std::map<std::string, int> inside;
   for (const RandomManeuverResult& r : results) {
-    if (r.threat.inside()) {
-      ++inside[r.maneuver_class];
-      if (r.acc.contact) ++contacts[r.maneuver_class];
-    } else {
-      ++beyond[r.maneuver_class];
-    }
+    if (r.threat.inside()) ++inside[r.maneuver_class];
     // The car's own jerk: within the authority's outside the documented allowances, in every class.
     EXPECT_LE(r.car_jerk.excess_mps3, 1e-6) << r.maneuver_class << " " << r.index << "\n" << r.toml;
-    // Noise and latency on the radar: a known miss (docs/safety.md), held below its present rate.
-    if (r.maneuver_class == "latency_noise") continue;
-    EXPECT_FALSE(r.threat.inside() && r.acc.contact)
-        << r.verdict << "\n" << r.toml;
+    // No contact inside the authority, in any class (the noisy, late radar included).
+    EXPECT_FALSE(r.threat.inside() && r.acc.contact) << r.verdict << "\n" << r.toml;
   }
   for (const std::string& c : random_maneuver_classes()) {
     if (o.count >= 9 * 30) {
       EXPECT_GT(inside[c], 0) << c << ": no scenario inside the authority";
     }
   }
-  EXPECT_LE(contacts["latency_noise"], std::max(1, inside["latency_noise"] / 100));
 }
 
 TEST(DriverOverride, TheAcceleratorOverridesTheAccAndTheAccTakesBackWhenReleased) {
