@@ -388,7 +388,7 @@ void Simulator::handle_contact(int truth, double gap_start_m, double v_lead_star
 // Flattened: every block the step calls is inlined into it (with LTO, across files), so the
 // inliner's size budget no longer decides which small blocks pay a call (it did, and changed with
 // every feature: +6-10 % instructions from one session to the next). Same results bit for bit
-// (no contraction on baseline x86-64); Google Benchmark, docs/reliability.md.
+// (no contraction on baseline x86-64); Google Benchmark figures in README.md, "Speed".
 __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   const Scenario& s = scenario_;
   const VehicleParams& veh = s.vehicle;
