@@ -36,6 +36,7 @@
 namespace fs = std::filesystem;
 using namespace pgaccs;
 using pgaccs::cli::Progress;
+using pgaccs::cli::elapsed_and_eta;
 using pgaccs::cli::run_python_module;
 
 namespace {
@@ -251,10 +252,7 @@ int random_maneuvers(const RandomManeuverOptions& given, const Common& c, const 
   RandomManeuverOptions o = given;
   const auto t0 = std::chrono::steady_clock::now();
   o.progress = [&](std::uint64_t done, std::uint64_t all) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    progress.update(fmt::format("random maneuvers: {} of {} ({:.0f} s, about {:.0f} s to go)", done, all, s,
-                                s / static_cast<double>(done) * static_cast<double>(all - done)),
-                    done == all);
+    progress.update(fmt::format("random maneuvers: {} of {} {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
   };
   const std::vector<RandomManeuverResult> results = run_random_maneuvers(o);
   progress.done();
@@ -383,8 +381,11 @@ int sweep(const std::string& path, const Common& c, int threads, const std::opti
   SweepOptions o;
   o.out_dir = c.out_dir;
   o.threads = threads;
+  const auto t0 = std::chrono::steady_clock::now();
   o.progress = [&](std::size_t done, std::size_t all, std::size_t resumed) {
-    progress.update(fmt::format("{}: {} of {} points{}", spec.name, done, all,
+    // The pace counts only the points this run computes, not those kept from an interrupted one.
+    progress.update(fmt::format("{}: {} of {} points {}{}", spec.name, done, all,
+                                elapsed_and_eta(t0, done - std::min(done, resumed), all - std::min(all, resumed)),
                                 resumed ? fmt::format(" ({} from the interrupted run)", resumed) : ""),
                     done == all);
   };

@@ -30,4 +30,11 @@ void Progress::done() {
   pending_newline_ = false;
 }
 
+std::string elapsed_and_eta(std::chrono::steady_clock::time_point start, std::size_t done, std::size_t all) {
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (done == 0) return fmt::format("({:.0f} s)", s);
+  return fmt::format("({:.0f} s, about {:.0f} s to go)", s,
+                     s / static_cast<double>(done) * static_cast<double>(all > done ? all - done : 0));
+}
+
 }  // namespace pgaccs::cli

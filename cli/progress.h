@@ -4,6 +4,7 @@
 // without filling up. Silenced by --quiet.
 
 #include <chrono>
+#include <cstddef>
 #include <string>
 
 namespace pgaccs::cli {
@@ -24,5 +25,10 @@ class Progress {
   std::chrono::steady_clock::time_point last_{};
   bool first_ = true;
 };
+
+/// "(12 s, about 30 s to go)": the time since `start` and the rest at the pace so far; `done` and
+/// `all` count the work of this run (what an interrupted run left is not in either).
+[[nodiscard]] std::string elapsed_and_eta(std::chrono::steady_clock::time_point start, std::size_t done,
+                                          std::size_t all);
 
 }  // namespace pgaccs::cli
