@@ -497,7 +497,8 @@ int main(int argc, char** argv) {
   repro->add_option("--pagmo-seeds", repro_pagmo_seeds, "seeds per pagmo algorithm (default: --seeds, the fair comparison; 0: none)")
       ->check(integer_in(0, 1000));
   repro->add_flag("--no-report", repro_no_report, "numbers and traces only, no figures");
-  repro->add_flag("--quick", repro_quick, "smoke run: coarser search step, grid and sensitivity (not for reading)");
+  repro->add_flag("--quick", repro_quick,
+                  "smoke run: coarser search step, grid and sensitivity, 3 seeds unless --seeds (not for reading)");
   add_common(repro, repro_c, "out/paper");
 
   Common man_c;
@@ -608,7 +609,11 @@ int main(int argc, char** argv) {
     }
     if (*opt) return optimize(optimize_config, opt_c, opt_trace_every, cmdline);
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
-    if (*repro) return reproduce(repro_c, repro_seeds, repro_pagmo_seeds, repro_no_report, repro_quick);
+    if (*repro) {
+      // A smoke run needs every optimiser to run, not twenty seeds of each.
+      if (repro_quick && repro->count("--seeds") == 0) repro_seeds = 3;
+      return reproduce(repro_c, repro_seeds, repro_pagmo_seeds, repro_no_report, repro_quick);
+    }
     if (*man && man_random.count > 0) return random_maneuvers(man_random, man_c, cmdline);
     if (*man && (!man_random.classes.empty())) throw InputError("--class needs --random N");
     if (*man) return maneuvers(man_dir, man_c, cmdline);
