@@ -16,6 +16,12 @@ double comfort_stop_decel_mps2(double jerk_max_mps3, double speed_mps) noexcept 
   return std::sqrt(2.0 * jerk_max_mps3 * std::max(speed_mps, 0.0));
 }
 
+AuthorityLimits with_comfort_stop(const AccAuthorityParams& p, AuthorityLimits l, double speed_mps) noexcept {
+  const double a_max = -l.accel_min_mps2, j = l.jerk_max_mps3;
+  if (p.comfort_stop && speed_mps * 2.0 * j < a_max * a_max) l.accel_min_mps2 = -comfort_stop_decel_mps2(j, speed_mps);
+  return l;
+}
+
 double apply_limits(const AuthorityLimits& l, double accel_cmd_mps2, double previous_cmd_mps2, double dt_s) noexcept {
   return limit_jerk(std::clamp(accel_cmd_mps2, l.accel_min_mps2, l.accel_max_mps2), previous_cmd_mps2, l.jerk_max_mps3,
                     dt_s);

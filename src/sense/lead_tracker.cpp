@@ -11,10 +11,7 @@ constexpr double kNoiseFloor = 1e-3;
 
 }  // namespace
 
-void LeadTracker::reset(const RadarParams& p, double dt_s) {
-  delay_steps_ = static_cast<std::size_t>(std::llround(p.latency_s / dt_s));
-  ego_line_.assign(delay_steps_ + 1, EgoSample{});
-  head_ = filled_ = 0;
+void LeadTracker::reset() {
   prev_index_ = -1;
   prev_lead_speed_mps_ = accel_estimate_mps2_ = prev_ego_x_m_ = 0.0;
   x_ = {};
@@ -64,17 +61,8 @@ void LeadTracker::kalman_step(const RadarParams& p, const RadarTarget& m, double
     for (int j = 0; j < 3; ++j) P_[i][j] = 0.5 * (P[i][j] + P[j][i]);  // symmetric against round-off
 }
 
-RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measured, double dt_s, double ego_x_m,
-                                double ego_speed_mps) noexcept {
-  // The ego when the measurement was made: the same latency line as the radar's.
-  EgoSample then{ego_x_m, ego_speed_mps};
-  if (delay_steps_ > 0) {
-    ego_line_[head_] = then;
-    if (++head_ == ego_line_.size()) head_ = 0;
-    if (filled_ < ego_line_.size()) ++filled_;
-    if (filled_ == ego_line_.size()) then = ego_line_[head_];
-  }
-
+RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measured, double measured_at_ego_x_m,
+                                double age_s, double dt_s, double ego_x_m, double ego_speed_mps) noexcept {
   RadarTarget m = measured;
   if (!m.detected) {
     prev_index_ = -1;
@@ -84,7 +72,7 @@ RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measure
   const bool same_track = m.index == prev_index_;
   if (p.tracking == LeadTracking::Kalman) {
     if (same_track) {
-      kalman_step(p, m, dt_s, then.x_m - prev_ego_x_m_);
+      kalman_step(p, m, dt_s, measured_at_ego_x_m - prev_ego_x_m_);
     } else {
       kalman_start(p, m);
     }
@@ -104,18 +92,18 @@ RadarTarget LeadTracker::update(const RadarParams& p, const RadarTarget& measure
   }
   prev_index_ = m.index;
   prev_lead_speed_mps_ = measured.lead_speed_mps;
-  prev_ego_x_m_ = then.x_m;
+  prev_ego_x_m_ = measured_at_ego_x_m;
 
-  if (p.latency_compensation && delay_steps_ > 0) {
+  if (p.latency_compensation && age_s > 0.0) {
     // To the present: the lead at its estimated acceleration until it stops, the ego by its odometer.
-    const double tau = static_cast<double>(delay_steps_) * dt_s;
+    const double tau = age_s;
     const double v = m.lead_speed_mps, a = m.lead_accel_mps2;
     double moved = v * tau + 0.5 * a * tau * tau, v_now = v + a * tau;
     if (v_now < 0.0) {  // it stops within the latency
       moved = a < 0.0 ? v * v / (-2.0 * a) : 0.0;
       v_now = 0.0;
     }
-    m.gap_m = std::max(0.0, m.gap_m + moved - (ego_x_m - then.x_m));
+    m.gap_m = std::max(0.0, m.gap_m + moved - (ego_x_m - measured_at_ego_x_m));
     m.lead_x_m += moved;
     m.lead_speed_mps = v_now;
     if (v_now <= 0.0) m.lead_accel_mps2 = std::max(0.0, m.lead_accel_mps2);

@@ -28,7 +28,9 @@ RadarTarget detect_lead(const RadarParams& p, double t_s, double ego_x_m, double
 
 void Radar::reset(const RadarParams& p, double dt_s) {
   delay_steps_ = static_cast<std::size_t>(std::llround(p.latency_s / dt_s));
-  line_.assign(delay_steps_ + 1, RadarTarget{});
+  line_.assign(delay_steps_ + 1, Detection{});
+  age_s_ = static_cast<double>(delay_steps_) * dt_s;
+  measured_at_ego_x_m_ = 0.0;
   head_ = filled_ = 0;
   rng_.seed(p.seed);
   have_spare_ = false;
@@ -60,12 +62,18 @@ RadarTarget Radar::measure(const RadarParams& p, double t_s, double ego_x_m, dou
   } else {
     m = detect_lead(p, t_s, ego_x_m, ego_v_mps, vehicles, others);
   }
+  measured_at_ego_x_m_ = ego_x_m;
   if (delay_steps_ > 0) {
     // The controller gets the detection of delay_steps_ steps ago (none until the line fills).
-    line_[head_] = m;
+    line_[head_] = {m, ego_x_m};
     head_ = (head_ + 1) % line_.size();
     if (filled_ < line_.size()) ++filled_;
-    m = filled_ == line_.size() ? line_[head_] : RadarTarget{};
+    if (filled_ == line_.size()) {
+      m = line_[head_].target;
+      measured_at_ego_x_m_ = line_[head_].ego_x_m;
+    } else {
+      m = RadarTarget{};
+    }
   }
   if (m.detected) {
     // The lead speed is the ego's speed when the measurement was made plus the measured range rate:

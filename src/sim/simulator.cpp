@@ -124,7 +124,7 @@ void Simulator::reset() {
   follow_png_ = {};
   supervisor_ = {};
   radar_.reset(s.controller.radar, s.dt_s);
-  lead_tracker_.reset(s.controller.radar, s.dt_s);
+  lead_tracker_.reset();
   target_hold_ = {};
   driver_override_ = {};
   control_mode_ = ControlMode::Cruise;
@@ -201,11 +201,7 @@ __attribute__((always_inline)) inline Simulator::Command Simulator::command_enga
     c.mode = ActiveMode::Acc;
     png_.engaged = false;
     if (ctl.acc_authority.iso15622) {
-      c.limits = authority;
-      const double a_max = -c.limits.accel_min_mps2, j = c.limits.jerk_max_mps3;
-      if (ctl.acc_authority.comfort_stop && v0 * 2.0 * j < a_max * a_max) {
-        c.limits.accel_min_mps2 = -comfort_stop_decel_mps2(j, v0);  // into the stop at jerk_max
-      }
+      c.limits = with_comfort_stop(ctl.acc_authority, authority, v0);  // into a stop at jerk_max
       pi.decel_max_mps2 = c.limits.accel_min_mps2;
       pi.accel_max_mps2 = c.limits.accel_max_mps2;
     } else {
@@ -403,10 +399,10 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   // (A free road, as on a cycle or a PnG trip, skips the sensor and the safety layers.)
   const bool traffic = !s.traffic.empty();
   const int truth = traffic ? nearest_ahead(others_, body_.x_m) : -1;
-  const RadarTarget measured =
-      traffic ? lead_tracker_.update(ctl.radar, radar_.measure(ctl.radar, t_s_, body_.x_m, v0, s.traffic, others_, truth),
-                                     prev_dt_s_, body_.x_m, v0)
-              : RadarTarget{};
+  const RadarTarget raw = traffic ? radar_.measure(ctl.radar, t_s_, body_.x_m, v0, s.traffic, others_, truth) : RadarTarget{};
+  const RadarTarget measured = traffic ? lead_tracker_.update(ctl.radar, raw, radar_.measured_at_ego_x_m(), radar_.age_s(),
+                                                              prev_dt_s_, body_.x_m, v0)
+                                       : RadarTarget{};
   // A lead lost while still in the lane (dropout, occlusion, range) is predicted forward a while.
   const int held = target_hold_.holding ? target_hold_.last.index : -1;
   const bool held_left_lane = held >= 0 && !others_[static_cast<std::size_t>(held)].in_lane;

@@ -33,12 +33,13 @@ Track track(RadarParams p, const OtherVehicle& lead, double ego_v, double second
   Radar radar;
   LeadTracker tracker;
   radar.reset(p, dt);
-  tracker.reset(p, dt);
+  tracker.reset();
   Track r;
   double ego_x = 0.0;
   for (int k = 0; k * dt < seconds; ++k) {
     const double t = k * dt;
-    const RadarTarget m = tracker.update(p, radar.measure(p, t, ego_x, ego_v, traffic, states, 0), dt, ego_x, ego_v);
+    const RadarTarget raw = radar.measure(p, t, ego_x, ego_v, traffic, states, 0);
+    const RadarTarget m = tracker.update(p, raw, radar.measured_at_ego_x_m(), radar.age_s(), dt, ego_x, ego_v);
     if (m.detected) {
       r.t.push_back(t);
       r.true_gap.push_back(states[0].x_m - ego_x);
@@ -71,11 +72,15 @@ TEST(LeadTracker, WithoutNoiseTheDifferenceIsExactAndLatencyIsPredictedAway) {
     EXPECT_NEAR(late.gap[i], late.true_gap[i], 1e-6) << t;
     EXPECT_NEAR(late.speed[i], late.true_speed[i], 1e-9) << t;
   }
-  // Uncompensated, the gap is the one of 0.3 s ago: larger by the closing over that time.
+  // Uncompensated, the gap and the lead speed are those of 0.3 s (15 steps) ago, exactly.
   p.latency_compensation = false;
   const Track raw = track(p, lead, 20.0, 8.0);
-  const std::size_t i = raw.t.size() / 2;
-  EXPECT_GT(std::abs(raw.gap[i] - raw.true_gap[i]), 0.5);
+  ASSERT_EQ(raw.t.size(), now.t.size() - 15);
+  for (std::size_t i = 0; i < raw.t.size(); ++i) {
+    EXPECT_NEAR(raw.gap[i], now.true_gap[i], 1e-9) << raw.t[i];
+    EXPECT_NEAR(raw.speed[i], now.true_speed[i], 1e-9) << raw.t[i];
+  }
+  EXPECT_GT(std::abs(raw.gap.back() - raw.true_gap.back()), 0.5);  // which is not the gap now
 }
 
 TEST(LeadTracker, TheKalmanTrackIsUnbiasedAndTighterThanTheRadar) {

@@ -35,6 +35,11 @@ struct AuthorityLimits {
 /// (2 a) of extra stopping distance, 7 cm from 3.5 m/s^2 at 5 m/s^3).
 [[nodiscard]] double comfort_stop_decel_mps2(double jerk_max_mps3, double speed_mps) noexcept;
 
+/// The limits with the comfort stop's deceleration bound applied, when it is the smaller (near
+/// standstill).
+[[nodiscard]] AuthorityLimits with_comfort_stop(const AccAuthorityParams& p, AuthorityLimits l,
+                                                double speed_mps) noexcept;
+
 /// Limits at this speed (linear between the low and high speeds).
 [[nodiscard]] AuthorityLimits acc_limits_at(const AccAuthorityParams& p, double speed_mps) noexcept;
 

@@ -20,32 +20,26 @@
 /// odometer, so that the gap and the speeds the controller gets are those of now.
 
 #include <array>
-#include <cstdint>
-#include <vector>
 
 #include "pgaccs/sense/radar.h"
 
 namespace pgaccs {
 
-/// The tracker's memory. Sized once by reset(); update() allocates nothing.
+/// The tracker's memory. update() allocates nothing.
 class LeadTracker {
  public:
-  void reset(const RadarParams& p, double dt_s);
-  /// @param measured the radar's measurement (latency_s old), raw
+  void reset();
+  /// @param measured the radar's measurement, raw
+  /// @param measured_at_ego_x_m, age_s where the ego was when it was made, and how long ago
+  ///        (Radar::measured_at_ego_x_m(), Radar::age_s())
   /// @param ego_x_m, ego_speed_mps the ego now (odometer and wheel speed)
   /// @return the lead as the controller uses it: filtered, with its acceleration, predicted to now
-  [[nodiscard]] RadarTarget update(const RadarParams& p, const RadarTarget& measured, double dt_s, double ego_x_m,
-                                   double ego_speed_mps) noexcept;
+  [[nodiscard]] RadarTarget update(const RadarParams& p, const RadarTarget& measured, double measured_at_ego_x_m,
+                                   double age_s, double dt_s, double ego_x_m, double ego_speed_mps) noexcept;
 
  private:
   void kalman_start(const RadarParams& p, const RadarTarget& m) noexcept;
   void kalman_step(const RadarParams& p, const RadarTarget& m, double dt_s, double ego_moved_m) noexcept;
-  /// The ego's odometer and speed over the latency line (what it was when each measurement was made).
-  struct EgoSample {
-    double x_m = 0.0, v_mps = 0.0;
-  };
-  std::vector<EgoSample> ego_line_;
-  std::size_t head_ = 0, filled_ = 0, delay_steps_ = 0;
   int prev_index_ = -1;
   double prev_lead_speed_mps_ = 0.0, accel_estimate_mps2_ = 0.0;
   double prev_ego_x_m_ = 0.0;             // the ego's odometer at the last measurement

@@ -62,10 +62,18 @@ class Radar {
   [[nodiscard]] RadarTarget measure(const RadarParams& p, double t_s, double ego_x_m, double ego_v_mps,
                                     const std::vector<OtherVehicle>& vehicles,
                                     const std::vector<OtherVehicleState>& others, int nearest = -1) noexcept;
+  /// The ego's odometer when the last measurement returned was made, and that measurement's age.
+  [[nodiscard]] double measured_at_ego_x_m() const noexcept { return measured_at_ego_x_m_; }
+  [[nodiscard]] double age_s() const noexcept { return age_s_; }
 
  private:
   double gaussian() noexcept;
-  std::vector<RadarTarget> line_;  // ring buffer of true detections
+  struct Detection {
+    RadarTarget target;
+    double ego_x_m = 0.0;  // where the ego was when it was made
+  };
+  std::vector<Detection> line_;  // ring buffer of true detections
+  double measured_at_ego_x_m_ = 0.0, age_s_ = 0.0;
   std::size_t head_ = 0, filled_ = 0, delay_steps_ = 0;
   std::mt19937_64 rng_;
   bool have_spare_ = false;
