@@ -18,8 +18,10 @@ void check_text(std::string& text, const std::string& name);
 
 /// Checks TOML text for what toml++ 3.3 mishandles (undefined behaviour on a non-ASCII byte where
 /// a key may start, an assertion on a table header that opens with '#', marzer/tomlplusplus#295):
-/// outside strings and comments only ASCII, and every [table] header has a name. Our keys are all
-/// ASCII, so nothing valid is refused. @throws InputError "name:line:column: ..."
+/// outside strings and comments only ASCII, and every [table] header has a name; no non-ASCII
+/// character in a bare value's text (toml++ scans it through quotes: `x = 0.a1='é'`) or right after
+/// a multi-line string's backslash (both reach TOML_UNREACHABLE in toml++ 3.3). Our keys are all
+/// ASCII, so nothing valid is refused but a non-ASCII character after a line-ending backslash. @throws InputError "name:line:column: ..."
 void check_toml_text(const std::string& text, const std::string& name);
 
 /// `s` with every byte outside printable ASCII shown as \xNN.
