@@ -216,8 +216,12 @@ int baselines(const std::string& config_path, const Common& c, int seeds, const 
   const OptimizeConfig cfg = load_optimize_file(config_path);
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   Progress progress(c.quiet);
-  const BaselineStudy s = run_baseline_study(cfg, seeds, [&](const std::string& what) {
-    progress.update(fmt::format("{}: {}", cfg.name, what));
+  const auto t0 = std::chrono::steady_clock::now();
+  const BaselineStudy s = run_baseline_study(cfg, seeds, [&](std::size_t done, std::size_t all) {
+    // The grid runs first (done = 0); the time to go counts runs, the grid's time with them.
+    progress.update(done == 0 ? fmt::format("{}: the grid, then {} optimiser runs", cfg.name, all)
+                              : fmt::format("{}: {} of {} runs {}", cfg.name, done, all, elapsed_and_eta(t0, done, all)),
+                    done == all);
   });
   progress.done();
   nlohmann::json j = baseline_study_json(s);
@@ -409,11 +413,18 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
   o.pagmo_seeds = pagmo_seeds < 0 ? seeds : pagmo_seeds;
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   const auto t0 = std::chrono::steady_clock::now();
+  auto stage_t0 = t0;
+  Progress within(c.quiet);  // counts inside a long stage: in place on a terminal, every 5 s in a log
   o.progress = [&](const std::string& what) {
+    within.done();
     if (!c.quiet) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       fmt::print(stderr, "[{:5.1f} s] {}\n", s, what);  // progress on stderr, as every command's
     }
+    stage_t0 = std::chrono::steady_clock::now();
+  };
+  o.count = [&](std::size_t done, std::size_t all) {
+    if (done > 0) within.update(fmt::format("          {} of {} optimisations {}", done, all, elapsed_and_eta(stage_t0, done, all)), done == all);
   };
   (void)reproduce_paper(o);
   if (!no_report) {

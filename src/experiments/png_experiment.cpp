@@ -114,14 +114,12 @@ std::string igpso_population_csv(const IgpsoResult& r) {
 }
 
 BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
-                                 const std::function<void(const std::string&)>& progress, int pagmo_seeds) {
+                                 const std::function<void(std::size_t done, std::size_t all)>& progress, int pagmo_seeds) {
   BaselineStudy s;
   s.seeds = seeds;
   s.pagmo_seeds = pagmo_seeds < 0 ? seeds : pagmo_seeds;
   s.budget = static_cast<long long>(c.igpso.swarm_size) * c.igpso.iterations;
   const Fitness f = pulse_glide_fitness(c.problem);
-  if (progress) progress("grid");
-  s.grid = grid_search(f, c.problem.box, c.grid_coarse_step, c.grid_fine_step, c.igpso.threads);
   // One job per (algorithm, seed), each on one thread, the jobs spread over the cores. Every run
   // is deterministic on its own, so the study does not depend on the thread count.
   std::vector<std::pair<std::string, std::uint64_t>> jobs;
@@ -130,6 +128,8 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
     if (seed > s.pagmo_seeds) continue;
     for (const auto& a : pagmo_algorithms()) jobs.emplace_back(a, static_cast<std::uint64_t>(seed));
   }
+  if (progress) progress(0, jobs.size());
+  s.grid = grid_search(f, c.problem.box, c.grid_coarse_step, c.grid_fine_step, c.igpso.threads);
   s.runs.resize(jobs.size());
   std::atomic<std::size_t> finished{0};
   std::mutex progress_mutex;
@@ -155,7 +155,7 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
     const std::size_t n = ++finished;
     if (progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(fmt::format("{} of {} runs", n, jobs.size()));
+      progress(n, jobs.size());
     }
   });
   return s;

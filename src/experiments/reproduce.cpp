@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
+#include <mutex>
 
 #include "pgaccs/experiments/follow_png.h"
 #include "pgaccs/experiments/maneuvers.h"
@@ -26,6 +28,9 @@ struct Context {
   const ReproduceOptions& o;
   void say(const std::string& s) const {
     if (o.progress) o.progress(s);
+  }
+  void count(std::size_t done, std::size_t all) const {
+    if (o.count) o.count(done, all);
   }
   std::string data(const std::string& rel) const { return (fs::path(o.data_root) / rel).string(); }
   std::string out(const std::string& rel) const { return (fs::path(o.out_dir) / rel).string(); }
@@ -162,6 +167,7 @@ nlohmann::json run_real_car_section(const Context& c) {
     ro.cmaes_too = false;
   }
   ro.trip_template = load_scenario_file(c.data("scenarios/c_png_trip.toml")).scenario;
+  ro.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all); };
   const std::vector<RealCarPngRow> rows = run_real_car_png(ro);
   write_file_atomically(c.out("real_cars/png_vs_cc.csv"), real_car_png_csv(rows));
   return real_car_png_json(rows);
@@ -252,7 +258,8 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     const int pagmo_seeds = key == "cycle_average_soc_cost" ? o.pagmo_seeds : 0;
     c.say(fmt::format("baselines ({}): grid, IGPSO x {} seeds, pagmo PSO/SGA/DE/CMA-ES x {} seeds", key, o.seeds,
                       pagmo_seeds));
-    const BaselineStudy study = run_baseline_study(*config, o.seeds, {}, pagmo_seeds);
+    const BaselineStudy study =
+        run_baseline_study(*config, o.seeds, [&c](std::size_t done, std::size_t all) { c.count(done, all); }, pagmo_seeds);
     write_file_atomically(c.out("baselines/" + key + "_convergence.csv"), baseline_convergence_csv(study));
     j["baselines"][key] = baseline_study_json(study);
     if (key == "trip_soc_cost") {
@@ -283,6 +290,9 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     }
   }
   std::vector<OptimizerRun> found(2 * points.size());
+  std::atomic<std::size_t> finished{0};
+  std::mutex count_mutex;
+  c.count(0, found.size());
   parallel_for(found.size(), 0, [&](std::size_t k) {
     const OptimizeConfig& s = points[k / 2];
     const Fitness f = pulse_glide_fitness(s.problem);
@@ -294,6 +304,9 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     } else {
       found[k] = run_pagmo("cmaes", f, s.problem.box, s.igpso.swarm_size, s.igpso.iterations - 1, s.igpso.seed);
     }
+    const std::size_t n = ++finished;
+    std::lock_guard<std::mutex> lock(count_mutex);
+    c.count(n, found.size());
   });
   nlohmann::json sens = nlohmann::json::array();
   for (std::size_t i = 0; i < points.size(); ++i) {

@@ -47,9 +47,11 @@ struct BaselineStudy {
 
 /// Grid, then IGPSO and pagmo's PSO, SGA, DE, CMA-ES for seeds 1..n, all with
 /// swarm_size x iterations evaluations.
+/// @param progress called with (runs finished, runs in all): (0, n) before the grid, then after
+///        each optimiser run, from the worker that finished it (serialised)
 /// @param pagmo_seeds seeds for each pagmo algorithm (< 0: as many as IGPSO's, 0: none)
 [[nodiscard]] BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
-                                               const std::function<void(const std::string&)>& progress = {},
+                                               const std::function<void(std::size_t done, std::size_t all)>& progress = {},
                                                int pagmo_seeds = -1);
 [[nodiscard]] nlohmann::json baseline_study_json(const BaselineStudy& s, double tolerance = 0.005);
 /// convergence.csv: algorithm, seed, evaluation, best fitness so far.

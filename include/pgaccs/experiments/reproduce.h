@@ -17,7 +17,9 @@ struct ReproduceOptions {
   /// Same pipeline on coarser numbers (search at dt = 0.05 s, grid steps doubled, a 2 x 2
   /// sensitivity): for smoke tests, not for reading.
   bool quick = false;
-  std::function<void(const std::string&)> progress;
+  std::function<void(const std::string&)> progress;  ///< a stage begins
+  /// Within the long stages (baselines, sensitivity, real cars): optimisations done of all.
+  std::function<void(std::size_t done, std::size_t all)> count;
 };
 
 /// Runs everything, writes the traces under out_dir and returns (and writes) summary.json.
