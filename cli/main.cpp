@@ -18,6 +18,7 @@
 #include "pgaccs/experiments/random_maneuvers.h"
 #include "pgaccs/experiments/png_experiment.h"
 #include "pgaccs/experiments/reproduce.h"
+#include "pgaccs/experiments/timestep_study.h"
 #include "pgaccs/experiments/sweep.h"
 #include "pgaccs/experiments/validation.h"
 #include "pgaccs/io/errors.h"
@@ -346,6 +347,54 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
   return !check || r.passed() ? 0 : 1;
 }
 
+int timestep(std::vector<std::string> files, const TimestepStudyOptions& options, const Common& c,
+             const std::string& cmdline) {
+  InputRecord record;
+  if (files.empty()) {
+    for (const char* f : {"b_nedc_regen.toml", "udds_dclass.toml", "c_png_trip.toml"}) {
+      files.push_back((fs::path(data_root()) / "scenarios" / f).string());
+    }
+  }
+  std::vector<Scenario> scenarios;
+  for (const std::string& f : files) scenarios.push_back(load_scenario_file(f).scenario);
+  TimestepStudyOptions o = options;
+  for (const Scenario& s : scenarios) {
+    for (double dt : o.dts_s) {  // every point valid before the output is touched
+      Scenario t = s;
+      t.dt_s = dt;
+      validate_scenario(t);
+    }
+  }
+  const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
+  Progress progress(c.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  o.progress = [&](std::size_t done, std::size_t all) {
+    progress.update(fmt::format("timestep: {} of {} runs {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
+  };
+  const std::vector<TimestepRow> rows = run_timestep_study(scenarios, o);
+  progress.done();
+  nlohmann::json j;
+  j["provenance"] = provenance_json(record.files(), cmdline);
+  j["repeats"] = o.repeats;
+  write_file_atomically(out_file(c.out_dir, "timestep.csv"), timestep_csv(rows));
+  write_file_atomically(out_file(c.out_dir, "timestep.json"), j.dump(2) + "\n");
+  finish_output_directory(out);
+  if (!c.quiet) {
+    fmt::print("{:22} {:>6} {:>9} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "scenario", "dt_s", "steps", "Wh", "energy",
+               "SOC cost", "time/run", "Msteps");
+    fmt::print("{:22} {:>6} {:>9} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "", "", "", "battery", "error %", "error %", "ms",
+               "per s");
+    for (const TimestepRow& r : rows) {
+      fmt::print("{:22} {:6.3f} {:9} {:10.3f} {:+9.3f} {:+9.3f} {:10.2f} {:9.2f}\n", r.scenario, r.dt_s, r.steps,
+                 r.battery_net_Wh, r.energy_error_percent, r.soc_cost_error_percent, 1e3 * r.seconds_per_run,
+                 1e-6 * r.steps_per_second);
+    }
+    fmt::print("errors against each scenario's finest step; times: median of {} runs on one thread, this machine\n"
+               "wrote {}\n", o.repeats, c.out_dir);
+  }
+  return 0;
+}
+
 int list_vehicles() {
   const std::vector<LibraryVehicle> vehicles = library_vehicles();
   for (const LibraryVehicle& v : vehicles) {
@@ -437,7 +486,7 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
 }
 
 const std::vector<std::string> kCommands{"run",   "cycle", "optimize", "baselines", "reproduce", "maneuvers", "validate",
-                                         "sweep", "plot",  "compare",  "vehicles",  "cycles"};
+                                         "sweep", "plot",  "compare",  "vehicles",  "cycles", "timestep"};
 
 }  // namespace
 
@@ -548,6 +597,20 @@ int main(int argc, char** argv) {
   valc->add_flag("--check", val_check, "exit 1 when a point misses --max-error or the mean misses --max-mean-abs-error");
   add_common(valc, val_c, "out/validate");
 
+  Common ts_c;
+  std::vector<std::string> ts_files;
+  TimestepStudyOptions ts;
+  auto* tsc = app.add_subcommand("timestep", "accuracy against cost of the time step: scenarios at several dt_s, errors and run times");
+  tsc->add_option("scenarios", ts_files, "scenario files (default: the NEDC of B, UDDS, the PnG trip of C)");
+  tsc->add_option("--dt", ts.dts_s, "time steps, s (comma-separated; the finest is the reference)")
+      ->delimiter(',')
+      ->check(finite_in(1e-4, 1.0))
+      ->capture_default_str();
+  tsc->add_option("--repeats", ts.repeats, "timed runs per point (the median is reported)")
+      ->check(integer_in(1, 100))
+      ->capture_default_str();
+  add_common(tsc, ts_c, "out/timestep");
+
   auto* vehicles_cmd = app.add_subcommand("vehicles", "list the vehicle library (names for --vehicle and preset) with sources");
   auto* cycles_cmd = app.add_subcommand("cycles", "list the built-in drive cycles with duration, distance and source");
 
@@ -619,6 +682,7 @@ int main(int argc, char** argv) {
       return run_and_write(s, nullptr, record.files(), cyc_c, cyc_t, cmdline);
     }
     if (*opt) return optimize(optimize_config, opt_c, opt_trace_every, cmdline);
+    if (*tsc) return timestep(ts_files, ts, ts_c, cmdline);
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
     if (*repro) {
       // A smoke run needs every optimiser to run, not twenty seeds of each.
