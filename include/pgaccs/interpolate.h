@@ -18,18 +18,29 @@ namespace pgaccs {
   return y[k - 1] + f * (y[k] - y[k - 1]);
 }
 
-/// The same, with a cursor the caller keeps between calls (k: the first point after v, as
-/// std::upper_bound): O(1) while v moves by small steps, as SOC does in a run.
-[[nodiscard]] inline double interpolate_clamped(const std::vector<double>& x, const std::vector<double>& y, double v,
-                                                std::size_t& k) noexcept {
+/// Where v falls on ascending x: k, the first point after v (as std::upper_bound), and f, the
+/// fraction of the way from x[k-1] to x[k] (0 outside the table: the end value holds there).
+struct TablePosition {
+  std::size_t k = 0;
+  double f = 0.0;
+  /// y at this position, for any y over the same x: several curves share one search.
+  [[nodiscard]] double of(const std::vector<double>& y) const noexcept {
+    if (k == 0) return y.front();
+    if (k == y.size()) return y.back();
+    return y[k - 1] + f * (y[k] - y[k - 1]);
+  }
+};
+
+/// The position of v, from a cursor the caller keeps between calls (k as in TablePosition):
+/// O(1) while v moves by small steps, as SOC does in a run.
+[[nodiscard]] inline TablePosition locate_from(const std::vector<double>& x, double v, std::size_t& k) noexcept {
   const std::size_t n = x.size();
   if (k > n) k = n;
   while (k > 0 && x[k - 1] > v) --k;
   while (k < n && x[k] <= v) ++k;
-  if (k == 0) return y.front();
-  if (k == n) return y.back();
-  const double f = (v - x[k - 1]) / (x[k] - x[k - 1]);
-  return y[k - 1] + f * (y[k] - y[k - 1]);
+  if (k == 0 || k == n) return {k, 0.0};
+  return {k, (v - x[k - 1]) / (x[k] - x[k - 1])};
 }
+
 
 }  // namespace pgaccs

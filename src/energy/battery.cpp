@@ -53,13 +53,13 @@ double internal_resistance_ohm(const BatteryParams& p, double soc, bool charging
 }
 
 BatteryPoint battery_point(const BatteryParams& p, BatteryState& x) noexcept {
-  std::size_t k = x.cursor;
+  // The three curves share the SOC axis: one search, one fraction (the same numbers as three).
+  const TablePosition where = locate_from(p.soc, x.soc, x.cursor);
   BatteryPoint at;
   at.soc = x.soc;
-  at.ocv_V = interpolate_clamped(p.soc, p.ocv_V, x.soc, k);
-  at.discharge_resistance_ohm = interpolate_clamped(p.soc, p.discharge_resistance_ohm, x.soc, k);
-  at.charge_resistance_ohm = interpolate_clamped(p.soc, p.charge_resistance_ohm, x.soc, k);
-  x.cursor = k;
+  at.ocv_V = where.of(p.ocv_V);
+  at.discharge_resistance_ohm = where.of(p.discharge_resistance_ohm);
+  at.charge_resistance_ohm = where.of(p.charge_resistance_ohm);
   return at;
 }
 
