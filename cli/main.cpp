@@ -380,14 +380,14 @@ int timestep(std::vector<std::string> files, const TimestepStudyOptions& options
   write_file_atomically(out_file(c.out_dir, "timestep.json"), j.dump(2) + "\n");
   finish_output_directory(out);
   if (!c.quiet) {
-    fmt::print("{:22} {:>6} {:>9} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "scenario", "dt_s", "steps", "Wh", "energy",
-               "SOC cost", "time/run", "Msteps");
-    fmt::print("{:22} {:>6} {:>9} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "", "", "", "battery", "error %", "error %", "ms",
-               "per s");
+    fmt::print("{:22} {:>6} {:>9} {:>6} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "scenario", "dt_s", "steps", "gear",
+               "Wh", "energy", "SOC cost", "time/run", "Msteps");
+    fmt::print("{:22} {:>6} {:>9} {:>6} {:>10} {:>9} {:>9} {:>10} {:>9}\n", "", "", "", "shifts", "battery",
+               "error %", "error %", "ms", "per s");
     for (const TimestepRow& r : rows) {
-      fmt::print("{:22} {:6.3f} {:9} {:10.3f} {:+9.3f} {:+9.3f} {:10.2f} {:9.2f}\n", r.scenario, r.dt_s, r.steps,
-                 r.battery_net_Wh, r.energy_error_percent, r.soc_cost_error_percent, 1e3 * r.seconds_per_run,
-                 1e-6 * r.steps_per_second);
+      fmt::print("{:22} {:6.3f} {:9} {:6} {:10.3f} {:+9.3f} {:+9.3f} {:10.2f} {:9.2f}\n", r.scenario, r.dt_s, r.steps,
+                 r.gear_shifts, r.battery_net_Wh, r.energy_error_percent, r.soc_cost_error_percent,
+                 1e3 * r.seconds_per_run, 1e-6 * r.steps_per_second);
     }
     fmt::print("errors against each scenario's finest step; times: median of {} runs on one thread, this machine\n"
                "wrote {}\n", o.repeats, c.out_dir);

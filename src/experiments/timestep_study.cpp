@@ -51,6 +51,7 @@ std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenari
       row.steps = m.steps;
       row.distance_m = m.distance_m;
       row.end_speed_kmh = 3.6 * m.end_speed_mps;
+      row.gear_shifts = m.gear_shifts;
       row.battery_net_Wh = m.energy.battery_net_J() / 3600.0;
       row.wh_per_km = m.wh_per_km();
       row.soc_cost = m.soc_cost();
@@ -72,11 +73,11 @@ std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenari
 
 std::string timestep_csv(const std::vector<TimestepRow>& rows) {
   std::string out =
-      "scenario,dt_s,steps,distance_m,end_speed_kmh,battery_net_Wh,wh_per_km,soc_cost,energy_error_percent,soc_cost_error_percent,"
+      "scenario,dt_s,steps,distance_m,end_speed_kmh,gear_shifts,battery_net_Wh,wh_per_km,soc_cost,energy_error_percent,soc_cost_error_percent,"
       "distance_error_percent,cycle_tolerance_violation_s,seconds_per_run,steps_per_second\n";
   for (const TimestepRow& r : rows) {
-    out += fmt::format("{},{},{},{:.3f},{:.3f},{:.6f},{:.6f},{:.8f},{:.4f},{:.4f},{:.4f},{:.2f},{:.5f},{:.0f}\n", r.scenario, r.dt_s,
-                       r.steps, r.distance_m, r.end_speed_kmh, r.battery_net_Wh, r.wh_per_km, r.soc_cost, r.energy_error_percent,
+    out += fmt::format("{},{},{},{:.3f},{:.3f},{},{:.6f},{:.6f},{:.8f},{:.4f},{:.4f},{:.4f},{:.2f},{:.5f},{:.0f}\n", r.scenario, r.dt_s,
+                       r.steps, r.distance_m, r.end_speed_kmh, r.gear_shifts, r.battery_net_Wh, r.wh_per_km, r.soc_cost, r.energy_error_percent,
                        r.soc_cost_error_percent, r.distance_error_percent, r.cycle_tolerance_violation_s,
                        r.seconds_per_run, r.steps_per_second);
   }

@@ -43,7 +43,7 @@ TEST(TimestepStudy, CsvHasOneRowPerScenarioAndStep) {
   o.dts_s = {0.05, 0.1};
   o.repeats = 1;
   const std::string csv = timestep_csv(run_timestep_study({test::shipped("c_png_trip")}, o));
-  EXPECT_EQ(csv.rfind("scenario,dt_s,steps,distance_m,end_speed_kmh,battery_net_Wh,wh_per_km,soc_cost,energy_error_percent,", 0), 0u);
+  EXPECT_EQ(csv.rfind("scenario,dt_s,steps,distance_m,end_speed_kmh,gear_shifts,battery_net_Wh,wh_per_km,soc_cost,energy_error_percent,", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
 }
 

@@ -24,7 +24,8 @@ struct TimestepRow {
   double dt_s = 0.0;
   long long steps = 0;
   double distance_m = 0.0;
-  double end_speed_kmh = 0.0;      ///< where a PnG trip's last cycle stands when it ends
+  double end_speed_kmh = 0.0;
+  long long gear_shifts = 0;       ///< discrete decisions a step can move across their threshold
   double battery_net_Wh = 0.0;     ///< out of the pack less back in
   double wh_per_km = 0.0;
   double soc_cost = 0.0;
