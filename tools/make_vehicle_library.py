@@ -54,10 +54,30 @@ cars=[
 ]
 out=os.path.join(ROOT, 'vehicles') + '/'
 val='# EPA unadjusted dynamometer results (charge-depleting UDDS and HWFET), MPGe at the wall, as the\n'
-val+="# EPA's 2022 test car list gives them (column RND_ADJ_FE, unit MPGe), with the list's row.\n"
-val+=f'# Source: {FS}.\n# wall_Wh_per_mi = 33705 / mpge (EPA: 33.705 kWh per gallon of gasoline).\n'
+val+="# EPA's 2022 test car list gives them (column RND_ADJ_FE, unit MPGe), with the list's lines;\n"
+val+="# repeat tests of one configuration (same test vehicle, configuration, weight and procedure) are\n"
+val+="# averaged as energy per distance: wall_Wh_per_mi is the mean, mpge = 33705 / wall_Wh_per_mi.\n"
+val+=f'# Source: {FS}.\n# 33705 Wh of electricity count as a gallon of gasoline (EPA: 33.705 kWh per gallon).\n'
 val+='vehicle,cycle,mpge,wall_Wh_per_mi,source_row\n'
 rows=list(csv.reader(open(sys.argv[1],encoding='utf-8-sig')))
+# Columns of the list (0-based): 3 make, 4 model, 5 test vehicle ID, 6 configuration, 21 equivalent
+# test weight, 23 N/V ratio, 34 test procedure, 36 fuel, 45 RND_ADJ_FE, 46 FE_UNIT.
+def same_test(rn):
+    """Every line of the list that repeats line rn's test: the same test vehicle, configuration,
+    weight, procedure and fuel (the EPA runs some configurations more than once)."""
+    key=lambda x: (x[3], x[4], x[5], x[6], x[21], x[34], x[36])
+    return [i+1 for i,x in enumerate(rows) if i>0 and key(x)==key(rows[rn-1])]
+def wall_wh_per_mi(rn):
+    """The line's result as wall Wh/mi, its unit checked against its magnitude: the column says
+    MPG (MPGe for an EV), but some EV lines carry kWh/100 mi there (Ioniq 5, EV6: 17-31), which
+    read as MPGe would be 1,100-2,000 Wh/mi. An EV's unadjusted MPGe is far above 60 on these
+    cycles, so a smaller number is refused rather than guessed."""
+    row=rows[rn-1]; v=float(row[45])
+    if row[46]!='MPG' or not v>60: raise SystemExit(f'line {rn}: {v} {row[46]}: not an MPGe (> 60) value')
+    return 33705/v
+def nv_ratio(ratio, r):
+    """The N/V ratio (motor rpm per mi/h in the top gear) that a ratio and a tyre radius give."""
+    return ratio*1609.344/3600/r*30/math.pi
 for c in cars:
     r=tyre_r(*c['tyre']); m=c['etw']*LB
     ratio=c['ratio']
@@ -100,7 +120,14 @@ nominal_voltage_V = {c["V"]}           # {c["batt_src"]}
 energy_kWh = {c["E"]}
 '''
     open(out+c['key']+'.toml','w').write(s)
-    for row,cyc in ((urow,'UDDS'),(hrow,'HWFET')):
-        mpge=float(row[45]); assert row[46]=='MPG'
-        val+=f'{c["key"]},{cyc},{mpge},{33705/mpge:.2f},{ucyc if cyc=="UDDS" else hcyc}\n'
+    # The ratio against the list's N/V: the list's N/V is measured on the rolling tyre, a few per
+    # cent above what the unloaded radius gives; more than 5 % apart means a wrong ratio.
+    nv=float(urow[23]); nv_model=nv_ratio(ratio, r)
+    if abs(nv_model/nv-1) > 0.05: raise SystemExit(f'{c["key"]}: ratio {ratio} and r = {r:.4f} m give N/V {nv_model:.1f}, the list {nv}')
+    print(f'{c["key"]}: N/V {nv_model:.1f} from ratio and unloaded radius, the list {nv} ({100*(nv/nv_model-1):+.1f} %)')
+    for first,cyc in ((ucyc,'UDDS'),(hcyc,'HWFET')):
+        # Repeat tests averaged as energy per distance (the mean of Wh/mi, the harmonic mean of MPGe).
+        lines=same_test(first)
+        wh=sum(wall_wh_per_mi(n) for n in lines)/len(lines)
+        val+=f'{c["key"]},{cyc},{33705/wh:.2f},{wh:.2f},{"+".join(str(n) for n in lines)}\n'
 open(os.path.join(ROOT, 'data/validation/epa_2022_unadjusted.csv'),'w').write(val)
