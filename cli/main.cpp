@@ -19,6 +19,7 @@
 #include "pgaccs/experiments/png_experiment.h"
 #include "pgaccs/experiments/reproduce.h"
 #include "pgaccs/experiments/timestep_study.h"
+#include "pgaccs/sim/platoon.h"
 #include "pgaccs/experiments/sweep.h"
 #include "pgaccs/experiments/validation.h"
 #include "pgaccs/io/errors.h"
@@ -395,6 +396,65 @@ int timestep(std::vector<std::string> files, const TimestepStudyOptions& options
   return 0;
 }
 
+int platoon(const std::string& path, int copies, const std::vector<std::string>& follower_files, const Common& c,
+            const TraceOptions& t, const std::string& cmdline) {
+  InputRecord record;
+  const LoadedScenario first = load_scenario_file(path);
+  for (const auto& w : first.warnings) fmt::print(stderr, "warning: {}\n", w);
+  std::vector<Scenario> followers;
+  for (const std::string& f : follower_files) followers.push_back(load_scenario_file(f).scenario);
+  if (followers.empty()) followers.assign(static_cast<std::size_t>(copies), first.scenario);
+  const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
+  const PlatoonResult r = run_platoon(first.scenario, followers);
+  bool stable_l2 = true, stable_linf = true;
+  nlohmann::json cars = nlohmann::json::array();
+  double energy_Wh = 0.0;
+  for (const PlatoonCar& car : r.cars) {
+    stable_l2 = stable_l2 && !(car.amplification_l2 > 1.0);
+    stable_linf = stable_linf && !(car.amplification_linf > 1.0);
+    energy_Wh += car.run.summary.energy.battery_net_J() / 3600.0;
+    nlohmann::json s = summary_json(car.run.summary);
+    s["vehicle"] = car.name;
+    cars.push_back(std::move(s));
+  }
+  nlohmann::json j;
+  j["lead"] = r.lead_name;
+  j["cars"] = r.cars.size();
+  j["string_amplification_l2"] = r.string_amplification_l2;
+  j["string_amplification_linf"] = r.string_amplification_linf;
+  j["string_stable_l2"] = stable_l2;
+  j["string_stable_linf"] = stable_linf;
+  j["battery_net_Wh"] = energy_Wh;
+  j["collision"] = r.any_collision();
+  j["summaries"] = std::move(cars);
+  j["provenance"] = provenance_json(record.files(), cmdline);
+  const std::string text = j.dump(2) + "\n";
+  if (!t.no_trace) {
+    for (std::size_t k = 0; k < r.cars.size(); ++k) {
+      write_file_atomically(out_file(c.out_dir, fmt::format("car_{}_trace.csv", k + 1)), trace_csv(r.cars[k].run.trace, t.trace_every));
+    }
+  }
+  write_file_atomically(out_file(c.out_dir, "platoon.csv"), platoon_csv(r));
+  write_file_atomically(out_file(c.out_dir, "platoon.json"), text);
+  finish_output_directory(out);
+  if (!c.quiet) {
+    fmt::print("{:3} {:24} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8}\n", "pos", "vehicle", "dev L2", "dev Linf", "amp L2",
+               "amp Linf", "Wh/km", "min gap");
+    fmt::print("{:3} {:24} {:9.3f} {:9.3f}\n", 0, r.lead_name, r.lead_speed_deviation_l2, r.lead_speed_deviation_linf);
+    for (std::size_t k = 0; k < r.cars.size(); ++k) {
+      const PlatoonCar& car = r.cars[k];
+      fmt::print("{:3} {:24} {:9.3f} {:9.3f} {:8.3f} {:8.3f} {:8.1f} {:8.1f}{}\n", k + 1, car.name, car.speed_deviation_l2,
+                 car.speed_deviation_linf, car.amplification_l2, car.amplification_linf, car.run.summary.wh_per_km(),
+                 car.run.summary.min_gap_m, car.run.summary.collision ? "  CONTACT" : "");
+    }
+    fmt::print("speed deviation from the start: L2 m/s sqrt(s), Linf m/s; amplification over the car ahead.\n"
+               "string: x{:.3f} (L2), x{:.3f} (Linf) from the lead to the last car; {} in L2, {} in Linf{}\nwrote {}\n",
+               r.string_amplification_l2, r.string_amplification_linf, stable_l2 ? "stable" : "UNSTABLE",
+               stable_linf ? "stable" : "UNSTABLE", r.any_collision() ? "; a contact in the string" : "", c.out_dir);
+  }
+  return 0;
+}
+
 int list_vehicles() {
   const std::vector<LibraryVehicle> vehicles = library_vehicles();
   for (const LibraryVehicle& v : vehicles) {
@@ -486,7 +546,7 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
 }
 
 const std::vector<std::string> kCommands{"run",   "cycle", "optimize", "baselines", "reproduce", "maneuvers", "validate",
-                                         "sweep", "plot",  "compare",  "vehicles",  "cycles", "timestep"};
+                                         "sweep", "plot",  "compare",  "vehicles",  "cycles", "timestep", "platoon"};
 
 }  // namespace
 
@@ -597,6 +657,20 @@ int main(int argc, char** argv) {
   valc->add_flag("--check", val_check, "exit 1 when a point misses --max-error or the mean misses --max-mean-abs-error");
   add_common(valc, val_c, "out/validate");
 
+  Common pl_c;
+  TraceOptions pl_t;
+  std::string platoon_path;
+  int platoon_copies = 5;
+  std::vector<std::string> platoon_followers;
+  auto* plc = app.add_subcommand("platoon", "a string of controlled cars behind a scenario's lead: per-car energy, gaps and string stability");
+  plc->add_option("scenario", platoon_path, "scenario file: the first car and the lead it follows")->required();
+  plc->add_option("--followers", platoon_copies, "copies of the first car behind it (when no --follower is given)")
+      ->check(integer_in(0, 1000))
+      ->capture_default_str();
+  plc->add_option("--follower", platoon_followers, "a follower's scenario file: its vehicle and controller (repeatable, in order)");
+  add_trace_options(plc, pl_t);
+  add_common(plc, pl_c, "out/platoon");
+
   Common ts_c;
   std::vector<std::string> ts_files;
   TimestepStudyOptions ts;
@@ -683,6 +757,12 @@ int main(int argc, char** argv) {
     }
     if (*opt) return optimize(optimize_config, opt_c, opt_trace_every, cmdline);
     if (*tsc) return timestep(ts_files, ts, ts_c, cmdline);
+    if (*plc) {
+      if (!platoon_followers.empty() && plc->count("--followers") > 0) {
+        throw InputError("platoon: give --followers N (copies of the first car) or --follower FILE, not both");
+      }
+      return platoon(platoon_path, platoon_copies, platoon_followers, pl_c, pl_t, cmdline);
+    }
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
     if (*repro) {
       // A smoke run needs every optimiser to run, not twenty seeds of each.

@@ -15,7 +15,7 @@ import pgaccs
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CLI = os.environ.get("PGACCS_CLI", os.path.join(ROOT, "build", "pgaccs"))
 COMMANDS = ["run", "cycle", "optimize", "baselines", "reproduce", "maneuvers", "validate", "sweep", "plot", "compare",
-            "vehicles", "cycles", "timestep"]
+            "vehicles", "cycles", "timestep", "platoon"]
 
 
 def read(rel):

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// A string of controlled cars: the first follows its scenario's traffic, each next one follows the
+/// car ahead of it. Car-following couples one way only (a car reacts to the one ahead, never to the
+/// one behind), so the string is simulated car after car: each car's recorded speed, one point per
+/// step, becomes the speed profile of the lead the next car sees, entering at the follower's
+/// starting gap. The profile is integrated exactly (trapezoids between the points), as the body
+/// step integrates the car itself, so the follower's lead is where the car ahead was. Every car is
+/// the single-car Simulator, its radar, controller and safety layers unchanged.
+
+#include <string>
+#include <vector>
+
+#include "pgaccs/scenario/scenario.h"
+#include "pgaccs/sim/simulator.h"
+
+namespace pgaccs {
+
+struct PlatoonCar {
+  std::string name;
+  double initial_gap_m = 0.0;     ///< bumper gap to the car ahead at t = 0 (its desired gap)
+  double initial_speed_mps = 0.0;
+  RunResult run;                  ///< the whole trace, one row per step
+  /// The speed disturbance: v(t) - v(0), over the run, as an L2 norm (sqrt of the integral of its
+  /// square, m/s x sqrt(s)) and an L-infinity norm (its largest magnitude, m/s).
+  double speed_deviation_l2 = 0.0, speed_deviation_linf = 0.0;
+  /// This car's norms over the car ahead's (the scripted lead's for the first): above 1, the
+  /// disturbance grows from car to car (string instability in that norm). NaN when the car ahead
+  /// had none.
+  double amplification_l2 = 0.0, amplification_linf = 0.0;
+};
+
+struct PlatoonResult {
+  std::string lead_name;  ///< the scripted vehicle the first car follows
+  double lead_speed_deviation_l2 = 0.0, lead_speed_deviation_linf = 0.0;
+  std::vector<PlatoonCar> cars;  ///< in string order, the first behind the lead first
+  /// The last car's norms over the lead's (NaN when the lead has no disturbance).
+  double string_amplification_l2 = 0.0, string_amplification_linf = 0.0;
+  [[nodiscard]] bool any_collision() const noexcept;
+};
+
+/// Runs the string: `first` with its own traffic, then each of `followers` behind the car ahead.
+/// Each follower keeps its vehicle and controller; its traffic, drive cycle and stop are replaced
+/// (it starts at the car ahead's speed, at its own desired gap, and runs as long as the first).
+/// @throws InputError when `first` has no lead to follow at t = 0, drives a cycle, or a follower
+/// drives a cycle
+[[nodiscard]] PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& followers);
+
+/// platoon.csv: one row per vehicle, the scripted lead first (columns in docs/platoon.md).
+[[nodiscard]] std::string platoon_csv(const PlatoonResult& r);
+
+}  // namespace pgaccs

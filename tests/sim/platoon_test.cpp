@@ -1,0 +1,103 @@
+// A string of controlled cars: each follower sees the car ahead exactly where it was (the recorded
+// lead is exact), every car's books close, the disturbance norms are what they say, and the safe
+// ACC damps a gentle dip from car to car.
+
+#include "pgaccs/sim/platoon.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pgaccs/io/errors.h"
+#include "test_util.h"
+
+using namespace pgaccs;
+
+namespace {
+
+TEST(Platoon, EachFollowerSeesTheCarAheadWhereItWas) {
+  const Scenario s = test::shipped("platoon_dip");
+  const PlatoonResult r = run_platoon(s, {s, s});
+  ASSERT_EQ(r.cars.size(), 3u);
+  for (std::size_t k = 1; k < r.cars.size(); ++k) {
+    const auto& ahead = r.cars[k - 1].run.trace;
+    const auto& me = r.cars[k].run.trace;
+    ASSERT_EQ(ahead.size(), me.size());  // the same duration, step for step
+    for (std::size_t i = 0; i < me.size(); ++i) {
+      ASSERT_TRUE(me[i].lead_detected) << i;
+      // Both start at x = 0 in their own frame: the gap is the start gap plus what each travelled.
+      EXPECT_NEAR(me[i].gap_m, r.cars[k].initial_gap_m + ahead[i].x_m - me[i].x_m, 1e-6) << "car " << k + 1 << " row " << i;
+    }
+  }
+}
+
+TEST(Platoon, BooksCloseAndNormsAreTheirDefinitions) {
+  const Scenario s = test::shipped("platoon_dip");
+  const PlatoonResult r = run_platoon(s, {s});
+  for (const PlatoonCar& c : r.cars) {
+    EXPECT_LT(std::abs(c.run.summary.energy_balance_residual()), 1e-6) << c.name;
+    EXPECT_FALSE(c.run.summary.collision);
+    double sum = 0.0, worst = 0.0, t = 0.0;
+    for (const TraceRow& row : c.run.trace) {
+      const double e = row.v_mps - c.initial_speed_mps;
+      sum += e * e * (row.t_s - t);
+      worst = std::max(worst, std::abs(e));
+      t = row.t_s;
+    }
+    EXPECT_DOUBLE_EQ(c.speed_deviation_l2, std::sqrt(sum));
+    EXPECT_DOUBLE_EQ(c.speed_deviation_linf, worst);
+  }
+  // The lead dips by 6 mi/h and back: its L-infinity norm is the dip.
+  EXPECT_NEAR(r.lead_speed_deviation_linf, 6.0 * 0.44704, 1e-3);
+  EXPECT_DOUBLE_EQ(r.cars[1].amplification_l2, r.cars[1].speed_deviation_l2 / r.cars[0].speed_deviation_l2);
+  EXPECT_DOUBLE_EQ(r.string_amplification_l2, r.cars.back().speed_deviation_l2 / r.lead_speed_deviation_l2);
+}
+
+TEST(Platoon, TheSafeAccDampsAGentleDipFromCarToCar) {
+  const Scenario s = test::shipped("platoon_dip");
+  const PlatoonResult r = run_platoon(s, std::vector<Scenario>(5, s));
+  for (const PlatoonCar& c : r.cars) {
+    EXPECT_LT(c.amplification_l2, 1.0) << c.name;
+    EXPECT_LT(c.amplification_linf, 1.0) << c.name;
+    EXPECT_GT(c.run.summary.min_gap_m, 0.8 * c.initial_gap_m) << c.name;
+  }
+  EXPECT_FALSE(r.any_collision());
+}
+
+TEST(Platoon, ALeadStandingStillGivesNoRatio) {
+  Scenario s = test::shipped("platoon_dip");
+  s.traffic.front().speed = SpeedProfile({0.0}, {100.0 / 3.6});
+  s.stop.time_s = 20.0;
+  const PlatoonResult r = run_platoon(s, {s});
+  EXPECT_EQ(r.lead_speed_deviation_l2, 0.0);
+  EXPECT_TRUE(std::isnan(r.string_amplification_l2));
+  EXPECT_LT(r.cars.back().speed_deviation_linf, 0.05);  // in equilibrium from the start
+}
+
+TEST(Platoon, RefusesAStringWithNothingToFollow) {
+  Scenario s = test::shipped("platoon_dip");
+  Scenario none = s;
+  none.traffic.clear();
+  EXPECT_THROW((void)run_platoon(none, {s}), InputError);
+  Scenario cycle = test::shipped("b_nedc_regen");
+  EXPECT_THROW((void)run_platoon(cycle, {s}), InputError);
+  EXPECT_THROW((void)run_platoon(s, {cycle}), InputError);
+}
+
+TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {
+  const auto dir = std::filesystem::temp_directory_path() / "pgaccs_platoon_test";
+  std::filesystem::remove_all(dir);
+  const std::string scenario = test::repo_path("scenarios/platoon_dip.toml");
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--out", dir.string(), "--no-trace"}), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "platoon.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "platoon.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "car_1_trace.csv"));
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--follower", scenario, "--out",
+                                (dir / "both").string()}),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "both"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
