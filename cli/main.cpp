@@ -404,6 +404,7 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   std::vector<Scenario> followers;
   for (const std::string& f : follower_files) followers.push_back(load_scenario_file(f).scenario);
   if (followers.empty()) followers.assign(static_cast<std::size_t>(copies), first.scenario);
+  check_platoon(first.scenario, followers);  // before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   const PlatoonResult r = run_platoon(first.scenario, followers);
   bool stable_l2 = true, stable_linf = true;

@@ -46,6 +46,19 @@ OtherVehicle recorded_lead(const PlatoonCar& ahead, double gap_m) {
   return lead;
 }
 
+// The scripted vehicle the first car follows: the nearest one in its lane at t = 0 (-1: none).
+int first_lead(const Scenario& first) noexcept {
+  int lead_index = -1;
+  for (std::size_t i = 0; i < first.traffic.size(); ++i) {
+    const OtherVehicle& o = first.traffic[i];
+    if (o.entry_time_s <= 0.0 && o.exit_time_s > 0.0 &&
+        (lead_index < 0 || o.entry_gap_m < first.traffic[static_cast<std::size_t>(lead_index)].entry_gap_m)) {
+      lead_index = static_cast<int>(i);
+    }
+  }
+  return lead_index;
+}
+
 }  // namespace
 
 bool PlatoonResult::any_collision() const noexcept {
@@ -55,24 +68,20 @@ bool PlatoonResult::any_collision() const noexcept {
   return false;
 }
 
-PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& followers) {
+void check_platoon(const Scenario& first, const std::vector<Scenario>& followers) {
   if (first.cycle) throw InputError(fmt::format("platoon: {}: the first car drives a cycle; it must follow a lead", first.name));
-  // The scripted vehicle the first car follows: the nearest one in its lane at t = 0.
-  int lead_index = -1;
-  for (std::size_t i = 0; i < first.traffic.size(); ++i) {
-    const OtherVehicle& o = first.traffic[i];
-    if (o.entry_time_s <= 0.0 && o.exit_time_s > 0.0 &&
-        (lead_index < 0 || o.entry_gap_m < first.traffic[static_cast<std::size_t>(lead_index)].entry_gap_m)) {
-      lead_index = static_cast<int>(i);
-    }
-  }
-  if (lead_index < 0) {
+  if (first_lead(first) < 0) {
     throw InputError(fmt::format("platoon: {}: no [[traffic]] vehicle in the lane at t = 0 for the first car to follow",
                                  first.name));
   }
   for (const Scenario& f : followers) {
     if (f.cycle) throw InputError(fmt::format("platoon: follower {}: drives a cycle; a follower follows the car ahead", f.name));
   }
+}
+
+PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& followers) {
+  check_platoon(first, followers);
+  const int lead_index = first_lead(first);
   const OtherVehicle& lead = first.traffic[static_cast<std::size_t>(lead_index)];
 
   PlatoonResult out;

@@ -97,6 +97,9 @@ TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {
                                 (dir / "both").string()}),
             2);
   EXPECT_FALSE(std::filesystem::exists(dir / "both"));
+  // Nothing to follow: refused before anything is written.
+  EXPECT_EQ(test::run_cli_argv({"platoon", test::repo_path("scenarios/c_png_trip.toml"), "--out", (dir / "none").string()}), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "none"));
   std::filesystem::remove_all(dir);
 }
 

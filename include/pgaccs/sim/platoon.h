@@ -39,7 +39,11 @@ struct PlatoonResult {
   [[nodiscard]] bool any_collision() const noexcept;
 };
 
-/// Runs the string: `first` with its own traffic, then each of `followers` behind the car ahead.
+/// Checks that the string can run: the first car has a lead in its lane at t = 0 and drives no
+/// cycle, nor does any follower. @throws InputError naming the scenario
+void check_platoon(const Scenario& first, const std::vector<Scenario>& followers);
+
+/// Runs the string (check_platoon first): `first` with its own traffic, then each of `followers` behind the car ahead.
 /// Each follower keeps its vehicle and controller; its traffic, drive cycle and stop are replaced
 /// (it starts at the car ahead's speed, at its own desired gap, and runs as long as the first).
 /// @throws InputError when `first` has no lead to follow at t = 0, drives a cycle, or a follower
