@@ -13,11 +13,6 @@ gtest_discover_tests(pgaccs_tests DISCOVERY_TIMEOUT 60)
 # The step loop must not allocate: its own binary, since it replaces the global operator new.
 add_executable(pgaccs_alloc_test ${CMAKE_CURRENT_SOURCE_DIR}/alloc/step_alloc.cpp)
 target_compile_options(pgaccs_alloc_test PRIVATE ${PGACCS_WARNINGS})
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # GCC 12 takes the replaced operator new/delete pair for a mismatch once it inlines them (at -O1,
-  # the sanitizer build): they are the test's own malloc/free pair.
-  target_compile_options(pgaccs_alloc_test PRIVATE -Wno-mismatched-new-delete)
-endif()
 target_link_libraries(pgaccs_alloc_test PRIVATE pgaccs_core GTest::gtest_main)
 gtest_discover_tests(pgaccs_alloc_test)
 
