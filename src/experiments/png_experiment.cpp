@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <mutex>
 #include <numeric>
 
 #include "pgaccs/io/output.h"
@@ -131,8 +129,6 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
   if (progress) progress(0, jobs.size());
   s.grid = grid_search(f, c.problem.box, c.grid_coarse_step, c.grid_fine_step, c.igpso.threads);
   s.runs.resize(jobs.size());
-  std::atomic<std::size_t> finished{0};
-  std::mutex progress_mutex;
   parallel_for(jobs.size(), c.igpso.threads, [&](std::size_t index) {
     const auto& [algo, seed] = jobs[index];
     OptimizerRun run;
@@ -152,12 +148,7 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
       run = run_pagmo(algo, f, c.problem.box, c.igpso.swarm_size, c.igpso.iterations - 1, seed);
     }
     s.runs[index] = std::move(run);
-    const std::size_t n = ++finished;
-    if (progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(n, jobs.size());
-    }
-  });
+  }, progress);
   return s;
 }
 

@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <filesystem>
-#include <mutex>
 
 #include "pgaccs/io/errors.h"
 #include "pgaccs/io/scenario_file.h"
@@ -69,8 +67,6 @@ std::vector<RealCarPngRow> run_real_car_png(const RealCarPngOptions& o) {
     validate(check);
   }
   std::vector<RealCarPngRow> rows(jobs.size());
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
   // Jobs in parallel, each optimiser on one thread: the rows do not depend on the thread count.
   parallel_for(jobs.size(), o.threads, [&](std::size_t k) {
     const Job& j = jobs[k];
@@ -105,12 +101,7 @@ std::vector<RealCarPngRow> run_real_car_png(const RealCarPngOptions& o) {
         100.0 * (cmp.cc.summary.soc_cost() - best.best_fitness) / cmp.cc.summary.soc_cost();
     r.corrected_energy_saving_percent = cmp.corrected_energy_saving_percent;
     r.glide_execution = cmp.png.glide_execution;
-    const std::size_t n = ++done;
-    if (o.progress) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      o.progress(n, jobs.size());
-    }
-  });
+  }, o.progress);
   return rows;
 }
 

@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
-#include <mutex>
 
 #include "pgaccs/experiments/follow_png.h"
 #include "pgaccs/experiments/maneuvers.h"
@@ -290,9 +288,6 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     }
   }
   std::vector<OptimizerRun> found(2 * points.size());
-  std::atomic<std::size_t> finished{0};
-  std::mutex count_mutex;
-  c.count(0, found.size());
   parallel_for(found.size(), 0, [&](std::size_t k) {
     const OptimizeConfig& s = points[k / 2];
     const Fitness f = pulse_glide_fitness(s.problem);
@@ -304,10 +299,7 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     } else {
       found[k] = run_pagmo("cmaes", f, s.problem.box, s.igpso.swarm_size, s.igpso.iterations - 1, s.igpso.seed);
     }
-    const std::size_t n = ++finished;
-    std::lock_guard<std::mutex> lock(count_mutex);
-    c.count(n, found.size());
-  });
+  }, [&c](std::size_t done, std::size_t all) { c.count(done, all); });
   nlohmann::json sens = nlohmann::json::array();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const OptimizerRun& best = found[2 * i].best_fitness <= found[2 * i + 1].best_fitness ? found[2 * i] : found[2 * i + 1];

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <thread>
 
 namespace pgaccs {
@@ -33,6 +34,21 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
                         for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
                       },
                       tbb::simple_partitioner());
+  });
+}
+
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
+                  const std::function<void(std::size_t done, std::size_t all)>& finished) {
+  if (!finished) {
+    parallel_for(n, threads, body);
+    return;
+  }
+  std::size_t done = 0;
+  std::mutex m;
+  parallel_for(n, threads, [&](std::size_t i) {
+    body(i);
+    const std::lock_guard<std::mutex> lock(m);
+    finished(++done, n);
   });
 }
 

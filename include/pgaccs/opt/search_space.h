@@ -28,6 +28,11 @@ using Fitness = std::function<double(const Point&)>;
 /// exception thrown by a body is rethrown after all threads finish.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
+/// The same, telling `finished(done, n)` after each body returns: one call at a time, with the
+/// count of bodies done so far (progress for long work; null for none).
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
+                  const std::function<void(std::size_t done, std::size_t all)>& finished);
+
 /// f at each point, on `threads` threads (<= 0: all cores). Each result lands in its own slot, so
 /// the output is the same for any thread count.
 [[nodiscard]] std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& xs,
