@@ -407,13 +407,8 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   check_platoon(first.scenario, followers);  // before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   const PlatoonResult r = run_platoon(first.scenario, followers);
-  bool stable_l2 = true, stable_linf = true;
   nlohmann::json cars = nlohmann::json::array();
-  double energy_Wh = 0.0;
   for (const PlatoonCar& car : r.cars) {
-    stable_l2 = stable_l2 && !(car.amplification_l2 > 1.0);
-    stable_linf = stable_linf && !(car.amplification_linf > 1.0);
-    energy_Wh += car.run.summary.energy.battery_net_J() / 3600.0;
     nlohmann::json s = summary_json(car.run.summary);
     s["vehicle"] = car.name;
     cars.push_back(std::move(s));
@@ -423,9 +418,9 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   j["cars"] = r.cars.size();
   j["string_amplification_l2"] = r.string_amplification_l2;
   j["string_amplification_linf"] = r.string_amplification_linf;
-  j["string_stable_l2"] = stable_l2;
-  j["string_stable_linf"] = stable_linf;
-  j["battery_net_Wh"] = energy_Wh;
+  j["string_stable_l2"] = r.string_stable_l2;
+  j["string_stable_linf"] = r.string_stable_linf;
+  j["battery_net_Wh"] = r.battery_net_Wh();
   j["collision"] = r.any_collision();
   j["summaries"] = std::move(cars);
   j["provenance"] = provenance_json(record.files(), cmdline);
@@ -450,8 +445,8 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
     }
     fmt::print("speed deviation from the start: L2 m/s sqrt(s), Linf m/s; amplification over the car ahead.\n"
                "string: x{:.3f} (L2), x{:.3f} (Linf) from the lead to the last car; {} in L2, {} in Linf{}\nwrote {}\n",
-               r.string_amplification_l2, r.string_amplification_linf, stable_l2 ? "stable" : "UNSTABLE",
-               stable_linf ? "stable" : "UNSTABLE", r.any_collision() ? "; a contact in the string" : "", c.out_dir);
+               r.string_amplification_l2, r.string_amplification_linf, r.string_stable_l2 ? "stable" : "UNSTABLE",
+               r.string_stable_linf ? "stable" : "UNSTABLE", r.any_collision() ? "; a contact in the string" : "", c.out_dir);
   }
   return 0;
 }

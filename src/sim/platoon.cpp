@@ -13,12 +13,13 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The L2 and L-infinity norms of v(t) - v0 over a run, v piecewise constant per step at the
-// step's end speed (the trace's rows).
-void deviation_norms(const std::vector<TraceRow>& trace, double v0, double& l2, double& linf) {
+// The L2 and L-infinity norms of v(t) - v0 over a run's steps, v piecewise constant per step at
+// the step's end speed: speed(row) gives it (the car's own, or the scripted lead's then).
+template <class Speed>
+void deviation_norms(const std::vector<TraceRow>& trace, double v0, Speed speed, double& l2, double& linf) {
   double sum = 0.0, worst = 0.0, t_prev = 0.0;
   for (const TraceRow& r : trace) {
-    const double e = r.v_mps - v0;
+    const double e = speed(r) - v0;
     sum += e * e * (r.t_s - t_prev);
     worst = std::max(worst, std::abs(e));
     t_prev = r.t_s;
@@ -68,6 +69,12 @@ bool PlatoonResult::any_collision() const noexcept {
   return false;
 }
 
+double PlatoonResult::battery_net_Wh() const noexcept {
+  double sum = 0.0;
+  for (const PlatoonCar& c : cars) sum += c.run.summary.energy.battery_net_J() / 3600.0;
+  return sum;
+}
+
 void check_platoon(const Scenario& first, const std::vector<Scenario>& followers) {
   if (first.cycle) throw InputError(fmt::format("platoon: {}: the first car drives a cycle; it must follow a lead", first.name));
   if (first_lead(first) < 0) {
@@ -114,23 +121,20 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
   }
 
   // The disturbance each car passes on, against the one it received.
-  {
-    std::vector<TraceRow> lead_trace;
-    lead_trace.reserve(out.cars.front().run.trace.size());
-    std::size_t cursor = 0;
-    for (const TraceRow& r : out.cars.front().run.trace) {
-      TraceRow p;
-      p.t_s = r.t_s;
-      p.v_mps = lead.speed.speed_mps(r.t_s, cursor);
-      lead_trace.push_back(p);
-    }
-    deviation_norms(lead_trace, lead.speed.speed_mps(0.0), out.lead_speed_deviation_l2, out.lead_speed_deviation_linf);
-  }
+  std::size_t cursor = 0;
+  deviation_norms(
+      out.cars.front().run.trace, lead.speed.speed_mps(0.0),
+      [&](const TraceRow& r) { return lead.speed.speed_mps(r.t_s, cursor); }, out.lead_speed_deviation_l2,
+      out.lead_speed_deviation_linf);
   double l2_ahead = out.lead_speed_deviation_l2, linf_ahead = out.lead_speed_deviation_linf;
   for (PlatoonCar& c : out.cars) {
-    deviation_norms(c.run.trace, c.initial_speed_mps, c.speed_deviation_l2, c.speed_deviation_linf);
+    deviation_norms(
+        c.run.trace, c.initial_speed_mps, [](const TraceRow& r) { return r.v_mps; }, c.speed_deviation_l2,
+        c.speed_deviation_linf);
     c.amplification_l2 = ratio(c.speed_deviation_l2, l2_ahead);
     c.amplification_linf = ratio(c.speed_deviation_linf, linf_ahead);
+    out.string_stable_l2 = out.string_stable_l2 && !(c.amplification_l2 > 1.0);
+    out.string_stable_linf = out.string_stable_linf && !(c.amplification_linf > 1.0);
     l2_ahead = c.speed_deviation_l2;
     linf_ahead = c.speed_deviation_linf;
   }

@@ -32,24 +32,19 @@ TEST(Platoon, EachFollowerSeesTheCarAheadWhereItWas) {
   }
 }
 
-TEST(Platoon, BooksCloseAndNormsAreTheirDefinitions) {
+TEST(Platoon, BooksCloseAndTheLeadsNormsAreTheClosedFormOfItsDip) {
   const Scenario s = test::shipped("platoon_dip");
   const PlatoonResult r = run_platoon(s, {s});
   for (const PlatoonCar& c : r.cars) {
     EXPECT_LT(std::abs(c.run.summary.energy_balance_residual()), 1e-6) << c.name;
     EXPECT_FALSE(c.run.summary.collision);
-    double sum = 0.0, worst = 0.0, t = 0.0;
-    for (const TraceRow& row : c.run.trace) {
-      const double e = row.v_mps - c.initial_speed_mps;
-      sum += e * e * (row.t_s - t);
-      worst = std::max(worst, std::abs(e));
-      t = row.t_s;
-    }
-    EXPECT_DOUBLE_EQ(c.speed_deviation_l2, std::sqrt(sum));
-    EXPECT_DOUBLE_EQ(c.speed_deviation_linf, worst);
+    EXPECT_GT(c.speed_deviation_linf, 0.5) << c.name;  // every car felt the dip
   }
-  // The lead dips by 6 mi/h and back: its L-infinity norm is the dip.
-  EXPECT_NEAR(r.lead_speed_deviation_linf, 6.0 * 0.44704, 1e-3);
+  // The lead dips by d = 6 mi/h over T = 5.364 s, holds 10 s and comes back over T: e(t) is d t/T
+  // on each ramp, so the integral of e^2 is d^2 (2 T / 3 + 10), and its L-infinity norm is d.
+  const double d = 100.0 / 3.6 - 90.344 / 3.6, T = 5.364;
+  EXPECT_NEAR(r.lead_speed_deviation_l2, d * std::sqrt(2.0 * T / 3.0 + 10.0), 2e-3);
+  EXPECT_NEAR(r.lead_speed_deviation_linf, d, 1e-9);
   EXPECT_DOUBLE_EQ(r.cars[1].amplification_l2, r.cars[1].speed_deviation_l2 / r.cars[0].speed_deviation_l2);
   EXPECT_DOUBLE_EQ(r.string_amplification_l2, r.cars.back().speed_deviation_l2 / r.lead_speed_deviation_l2);
 }

@@ -36,7 +36,10 @@ struct PlatoonResult {
   std::vector<PlatoonCar> cars;  ///< in string order, the first behind the lead first
   /// The last car's norms over the lead's (NaN when the lead has no disturbance).
   double string_amplification_l2 = 0.0, string_amplification_linf = 0.0;
+  /// No car amplifies in that norm (a nan ratio, nothing to amplify, does not count against it).
+  bool string_stable_l2 = true, string_stable_linf = true;
   [[nodiscard]] bool any_collision() const noexcept;
+  [[nodiscard]] double battery_net_Wh() const noexcept;  ///< the string's total
 };
 
 /// Checks that the string can run: the first car has a lead in its lane at t = 0 and drives no
