@@ -359,13 +359,7 @@ int timestep(std::vector<std::string> files, const TimestepStudyOptions& options
   std::vector<Scenario> scenarios;
   for (const std::string& f : files) scenarios.push_back(load_scenario_file(f).scenario);
   TimestepStudyOptions o = options;
-  for (const Scenario& s : scenarios) {
-    for (double dt : o.dts_s) {  // every point valid before the output is touched
-      Scenario t = s;
-      t.dt_s = dt;
-      validate_scenario(t);
-    }
-  }
+  check_timestep_study(scenarios, o);  // every point valid before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   Progress progress(c.quiet);
   const auto t0 = std::chrono::steady_clock::now();

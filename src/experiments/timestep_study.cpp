@@ -18,12 +18,23 @@ double percent_off(double value, double reference) {
 
 }  // namespace
 
-std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenarios, const TimestepStudyOptions& o) {
+void check_timestep_study(const std::vector<Scenario>& scenarios, const TimestepStudyOptions& o) {
   if (o.dts_s.empty()) throw InputError("timestep: --dt needs at least one step");
   for (double dt : o.dts_s) {
     if (!(dt > 0.0 && dt <= 1.0)) throw InputError(fmt::format("timestep: --dt {} must be in (0, 1] s", dt));
   }
   if (o.repeats < 1) throw InputError(fmt::format("timestep: --repeats {} must be >= 1", o.repeats));
+  for (const Scenario& base : scenarios) {
+    for (double dt : o.dts_s) {
+      Scenario s = base;
+      s.dt_s = dt;
+      validate_scenario(s);
+    }
+  }
+}
+
+std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenarios, const TimestepStudyOptions& o) {
+  check_timestep_study(scenarios, o);
   std::vector<double> dts = o.dts_s;
   std::sort(dts.begin(), dts.end());
   dts.erase(std::unique(dts.begin(), dts.end()), dts.end());
@@ -35,7 +46,6 @@ std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenari
     for (double dt : dts) {
       Scenario s = base;
       s.dt_s = dt;
-      validate_scenario(s);
       std::vector<double> seconds;
       RunResult r;
       for (int k = 0; k < o.repeats; ++k) {

@@ -37,8 +37,12 @@ struct TimestepRow {
   double steps_per_second = 0.0;
 };
 
+/// Checks every point of the study (each scenario at each step) before any runs.
+/// @throws InputError when a step is outside (0, 1] s, the list is empty, or a point is invalid
+void check_timestep_study(const std::vector<Scenario>& scenarios, const TimestepStudyOptions& o);
+
 /// Every scenario at every step, one after the other on one thread (so that the times compare).
-/// @throws InputError when a step is outside (0, 1] s or the list is empty
+/// @throws InputError as check_timestep_study
 [[nodiscard]] std::vector<TimestepRow> run_timestep_study(const std::vector<Scenario>& scenarios,
                                                           const TimestepStudyOptions& o);
 
