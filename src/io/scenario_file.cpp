@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -128,37 +129,48 @@ void read_motor(TomlSection t, VehicleDraft& d) {
   if (!drag.empty()) m.drag_with_inverter_off = drag == "none" ? ZeroTorqueDrag::None : ZeroTorqueDrag::SpinLosses;
   m.spin_loss_share = t.number("spin_loss_share", m.spin_loss_share, Range::closed(0.0, 1.0));
   TomlSection lm = t.section("loss_model");
-  const std::string kind = lm.string("kind", m.loss_kind == LossModelKind::Normalized      ? "normalized"
-                                                : m.loss_kind == LossModelKind::LarminieLowry ? "larminie_lowry"
-                                                                                              : "",
-                                                {"larminie_lowry", "normalized"});
-  if (!kind.empty()) m.loss_kind = kind == "normalized" ? LossModelKind::Normalized : LossModelKind::LarminieLowry;
+  static const std::map<std::string, LossModelKind> kKind{{"larminie_lowry", LossModelKind::LarminieLowry},
+                                                          {"normalized", LossModelKind::Normalized},
+                                                          {"physical", LossModelKind::Physical}};
+  const std::string kind = lm.string("kind", m.loss_kind == LossModelKind::MapFile ? "" : name_of(kKind, m.loss_kind),
+                                     {"larminie_lowry", "normalized", "physical"});
+  if (!kind.empty()) m.loss_kind = kKind.at(kind);
   if (m.loss_kind == LossModelKind::MapFile && lm.has("kind")) m.loss_kind = LossModelKind::LarminieLowry;
-  LossModelCoefficients& c = m.loss_model;
-  c.copper_k_c = lm.number("copper_k_c", c.copper_k_c, Range::closed(0.0, 100.0));
-  c.iron_k_i = lm.number("iron_k_i", c.iron_k_i, Range::closed(0.0, 100.0));
-  c.windage_k_w = lm.number("windage_k_w", c.windage_k_w, Range::closed(0.0, 1.0));
-  c.constant_C_W = lm.number("constant_C_W", c.constant_C_W, Range::closed(0.0, 100000.0));
-  NormalizedLossCoefficients& n = m.normalized;
-  n.constant = lm.number("constant", n.constant, Range::closed(0.0, 1.0));
-  n.inverter = lm.number("inverter", n.inverter, Range::closed(0.0, 1.0));
-  n.copper = lm.number("copper", n.copper, Range::closed(0.0, 1.0));
-  n.iron = lm.number("iron", n.iron, Range::closed(0.0, 1.0));
-  n.windage = lm.number("windage", n.windage, Range::closed(0.0, 1.0));
-  const bool absolute_keys = lm.has("copper_k_c") || lm.has("iron_k_i") || lm.has("windage_k_w") || lm.has("constant_C_W");
-  const bool normalized_keys =
-      lm.has("constant") || lm.has("inverter") || lm.has("copper") || lm.has("iron") || lm.has("windage");
-  if (m.loss_kind == LossModelKind::Normalized && absolute_keys) {
-    lm.fail("kind", "= \"normalized\" takes constant, inverter, copper, iron and windage (fractions of rated power), not the "
-                    "Larminie-Lowry copper_k_c, iron_k_i, windage_k_w, constant_C_W");
+  // Each kind takes its own coefficients; a key of another kind is a mistake worth naming.
+  static const std::map<LossModelKind, std::vector<std::string>> kKeys{
+      {LossModelKind::LarminieLowry, {"copper_k_c", "iron_k_i", "windage_k_w", "constant_C_W"}},
+      {LossModelKind::Normalized, {"constant", "inverter", "copper", "iron", "windage"}},
+      {LossModelKind::Physical, {"standing", "conduction", "copper", "field_weakening", "hysteresis", "eddy"}}};
+  const auto& own = kKeys.count(m.loss_kind) ? kKeys.at(m.loss_kind) : kKeys.at(LossModelKind::LarminieLowry);
+  for (const auto& [other, keys] : kKeys) {
+    for (const std::string& k : keys) {
+      if (lm.has(k) && std::find(own.begin(), own.end(), k) == own.end()) {
+        lm.fail(k, fmt::format("is not a coefficient of kind = \"{}\" (which takes {}); a coefficient of kind = \"{}\"",
+                               kind.empty() ? name_of(kKind, m.loss_kind) : kind, fmt::join(own, ", "), name_of(kKind, other)));
+      }
+    }
   }
-  if (m.loss_kind != LossModelKind::Normalized && normalized_keys) {
-    lm.fail(lm.has("copper")     ? "copper"
-            : lm.has("inverter") ? "inverter"
-            : lm.has("iron")     ? "iron"
-            : lm.has("windage")  ? "windage"
-                                 : "constant",
-            "is a coefficient of kind = \"normalized\"; set kind = \"normalized\" or use the Larminie-Lowry keys");
+  if (m.loss_kind == LossModelKind::Normalized) {
+    NormalizedLossCoefficients& n = m.normalized;
+    n.constant = lm.number("constant", n.constant, Range::closed(0.0, 1.0));
+    n.inverter = lm.number("inverter", n.inverter, Range::closed(0.0, 1.0));
+    n.copper = lm.number("copper", n.copper, Range::closed(0.0, 1.0));
+    n.iron = lm.number("iron", n.iron, Range::closed(0.0, 1.0));
+    n.windage = lm.number("windage", n.windage, Range::closed(0.0, 1.0));
+  } else if (m.loss_kind == LossModelKind::Physical) {
+    PhysicalLossCoefficients& q = m.physical;
+    q.standing = lm.number("standing", q.standing, Range::closed(0.0, 1.0));
+    q.conduction = lm.number("conduction", q.conduction, Range::closed(0.0, 1.0));
+    q.copper = lm.number("copper", q.copper, Range::closed(0.0, 1.0));
+    q.field_weakening = lm.number("field_weakening", q.field_weakening, Range::closed(0.0, 10.0));
+    q.hysteresis = lm.number("hysteresis", q.hysteresis, Range::closed(0.0, 1.0));
+    q.eddy = lm.number("eddy", q.eddy, Range::closed(0.0, 1.0));
+  } else {
+    LossModelCoefficients& c = m.loss_model;
+    c.copper_k_c = lm.number("copper_k_c", c.copper_k_c, Range::closed(0.0, 100.0));
+    c.iron_k_i = lm.number("iron_k_i", c.iron_k_i, Range::closed(0.0, 100.0));
+    c.windage_k_w = lm.number("windage_k_w", c.windage_k_w, Range::closed(0.0, 1.0));
+    c.constant_C_W = lm.number("constant_C_W", c.constant_C_W, Range::closed(0.0, 100000.0));
   }
   lm.finish();
   if (auto p = t.path("loss_map_file")) {

@@ -106,6 +106,16 @@ LossMap LossMap::from_normalized(const NormalizedLossCoefficients& c, double tor
   }); });
 }
 
+LossMap LossMap::from_physical(const PhysicalLossCoefficients& c, double torque_max_Nm, double speed_max_radps,
+                               double power_max_W, int torque_points, int speed_points) {
+  const std::array<double, 11> key{c.standing, c.conduction, c.copper, c.field_weakening, c.hysteresis, c.eddy,
+                                   torque_max_Nm, speed_max_radps, power_max_W, static_cast<double>(torque_points),
+                                   static_cast<double>(speed_points)};
+  return remembered(key, [&] { return tabulate(torque_max_Nm, speed_max_radps, torque_points, speed_points, [&](double t, double w) {
+    return power_max_W * c.loss_share(t / torque_max_Nm, w * torque_max_Nm / power_max_W);
+  }); });
+}
+
 SpinLossCurve::SpinLossCurve(double speed_max_radps, std::vector<double> loss_W)
     : loss_(std::move(loss_W)), step_inv_(static_cast<double>(loss_.size() - 1) / speed_max_radps) {}
 
@@ -124,6 +134,8 @@ void rebuild_loss_map(MotorParams& p) {
     p.losses = LossMap::from_model(p.loss_model, p.torque_max_Nm, p.speed_max_radps);
   } else if (p.loss_kind == LossModelKind::Normalized) {
     p.losses = LossMap::from_normalized(p.normalized, p.torque_max_Nm, p.speed_max_radps, p.power_max_W);
+  } else if (p.loss_kind == LossModelKind::Physical) {
+    p.losses = LossMap::from_physical(p.physical, p.torque_max_Nm, p.speed_max_radps, p.power_max_W);
   }
 }
 
@@ -141,6 +153,11 @@ void build_spin_losses(MotorParams& p) {
       case LossModelKind::Normalized:
         l = p.power_max_W *
             (p.normalized.windage * sigma * sigma * sigma + (magnets ? p.spin_loss_share * p.normalized.iron * sigma : 0.0));
+        break;
+      case LossModelKind::Physical:
+        // At zero torque a magnet machine's flux is the magnets' own: its iron terms are the
+        // open-circuit loss. Nothing separable drags a machine without magnets.
+        l = magnets ? p.power_max_W * p.spin_loss_share * p.physical.open_circuit_share(sigma) : 0.0;
         break;
       case LossModelKind::MapFile:
         l = magnets ? p.spin_loss_share * std::max(0.0, p.losses.loss_W(0.0, w) - p.losses.loss_W(0.0, 0.0)) : 0.0;

@@ -27,6 +27,7 @@ enum class LossModelKind : std::uint8_t {
   LarminieLowry,  ///< absolute coefficients (W per N m^2, per rad/s, ...): the EV1's, not scalable
   Normalized,     ///< fractions of rated power at T / T_max and omega / omega_base: scales with the machine
   MapFile,        ///< a measured torque x speed map from a file
+  Physical,       ///< loss terms of distinct physical causes, fitted to measured maps (docs/drive-unit-losses.md)
 };
 
 /// Larminie & Lowry's loss model, P_loss = k_c T^2 + k_i omega + k_w omega^3 + C
@@ -52,6 +53,37 @@ struct NormalizedLossCoefficients {
   double windage = 0.0;
 };
 
+/// A drive unit's (motor and inverter) losses by physical cause, as fractions of rated power P_max at
+/// tau = T / T_max and sigma = omega / omega_base (omega_base = P_max / T_max):
+///   P_loss / P_max = standing + conduction |tau| + copper tau^2 (1 + field_weakening max(0, sigma - 1))
+///                    + hysteresis sigma + eddy sigma^2
+/// - standing: the energised inverter at zero torque and speed (gate drives, control);
+/// - conduction: losses linear in current, the semiconductors' threshold voltage and switching;
+/// - copper: losses in current squared, windings and the semiconductors' on-resistance;
+/// - field_weakening: above base speed the field-weakening current adds to the copper loss, growing
+///   with the speed beyond base;
+/// - hysteresis: iron hysteresis and bearing friction, linear in speed;
+/// - eddy: iron eddy currents and windage, in speed squared.
+/// Coefficients for a class of machine come from measured maps (tools/fit_drive_unit_losses.py).
+/// Defaults: each coefficient's median over the four measured permanent-magnet drive units of NREL's
+/// ADVISOR data (data/motor_maps/advisor/fits.csv), drives of 1993-1999.
+struct PhysicalLossCoefficients {
+  double standing = 0.000834;
+  double conduction = 0.02806;
+  double copper = 0.1150;
+  double field_weakening = 1.205;
+  double hysteresis = 0.009301;
+  double eddy = 0.002466;
+  [[nodiscard]] double loss_share(double tau, double sigma) const noexcept {
+    const double above_base = sigma > 1.0 ? sigma - 1.0 : 0.0;
+    const double a = tau < 0.0 ? -tau : tau;
+    return standing + conduction * a + copper * tau * tau * (1.0 + field_weakening * above_base) + hysteresis * sigma +
+           eddy * sigma * sigma;
+  }
+  /// The iron terms alone: what a permanent-magnet rotor turning with the inverter off still loses.
+  [[nodiscard]] double open_circuit_share(double sigma) const noexcept { return hysteresis * sigma + eddy * sigma * sigma; }
+};
+
 /// Power loss over a torque x speed grid, bilinear between grid points and clamped at the edges.
 /// Grids must be strictly ascending with at least two points each.
 class LossMap {
@@ -66,6 +98,10 @@ class LossMap {
                                           double speed_max_radps, int torque_points = 121,
                                           int speed_points = 101);
   /// The normalised model for a machine of this rating, on the same grid.
+  /// The physical model for a machine of this rating, on the same grid.
+  [[nodiscard]] static LossMap from_physical(const PhysicalLossCoefficients& c, double torque_max_Nm,
+                                             double speed_max_radps, double power_max_W, int torque_points = 121,
+                                             int speed_points = 101);
   [[nodiscard]] static LossMap from_normalized(const NormalizedLossCoefficients& c, double torque_max_Nm,
                                                double speed_max_radps, double power_max_W,
                                                int torque_points = 121, int speed_points = 101);
@@ -115,6 +151,7 @@ struct MotorParams {
   LossModelKind loss_kind = LossModelKind::LarminieLowry;
   LossModelCoefficients loss_model{};      ///< LarminieLowry
   NormalizedLossCoefficients normalized{};  ///< Normalized
+  PhysicalLossCoefficients physical{};      ///< Physical
   /// Share of the iron losses (of a loss model), or of a map's zero-torque loss above its
   /// zero-speed value, that a permanent-magnet machine still drags with the inverter off. At zero
   /// torque the flux is the magnets' alone, so a model's iron loss there is the open-circuit loss:
