@@ -340,6 +340,19 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
                  row.epa_wall_Wh_per_mi, row.error_percent,
                  row.within_bound ? "" : (row.cycle_tolerance_violation_s > 0.0 ? "  outside the cycle's tolerance" : "  MISS"));
     }
+    for (const CycleBias& b : r.by_cycle) {
+      fmt::print("{}: mean error {:+.1f} %, mean absolute error {:.1f} % over {} vehicles\n", b.cycle, b.mean_error_percent,
+                 b.mean_abs_error_percent, b.points);
+    }
+    double accessory_lo = 1e300, accessory_hi = 0.0;
+    for (const ValidationRow& row : r.rows) {
+      accessory_lo = std::min(accessory_lo, row.accessory_Wh_per_mi);
+      accessory_hi = std::max(accessory_hi, row.accessory_Wh_per_mi);
+    }
+    if (!r.rows.empty()) {
+      fmt::print("accessory load in the model's battery energy: {:.1f}-{:.1f} Wh/mi (each car's [accessory] power_W)\n",
+                 accessory_lo, accessory_hi);
+    }
     fmt::print("Wh/mi. mean error {:+.1f} %, mean absolute error {:.1f} % (bound {:.1f} %), largest {:.1f} % "
                "(bound {:.1f} % on each); {}\nwrote {}\n",
                r.mean_error_percent, r.mean_abs_error_percent, o.max_mean_abs_error_percent, r.max_abs_error_percent,

@@ -26,5 +26,14 @@ add_test(NAME validate_whole_library
          COMMAND pgaccs validate --check --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_all
                  --max-error 12 --max-mean-abs-error 4.5)
 
+# Every EV configuration of the EPA 2022 list that the format can express, built by one recipe from
+# the list alone (tools/make_epa_fleet.py, docs/validation.md "The whole EPA list"), held to its
+# present misses like the library.
+add_test(NAME validate_epa_fleet
+         COMMAND pgaccs validate --check --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_fleet
+                 --reference ${PROJECT_SOURCE_DIR}/data/validation/epa_2022_fleet/reference.csv
+                 --vehicles-dir ${PROJECT_SOURCE_DIR}/data/validation/epa_2022_fleet
+                 --max-error 17.5 --max-mean-abs-error 5.5)
+
 # SIGKILL at random moments leaves nothing or complete files (tests/kill/kill_test.py).
 add_test(NAME kill_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/kill/kill_test.py $<TARGET_FILE:pgaccs> 8)

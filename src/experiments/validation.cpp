@@ -104,6 +104,7 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     row.epa_wall_Wh_per_mi = points[i].wall_Wh_per_mi;
     row.epa_battery_Wh_per_mi = points[i].wall_Wh_per_mi * s.charger_efficiency;
     row.error_percent = 100.0 * (row.model_wall_Wh_per_mi / row.epa_wall_Wh_per_mi - 1.0);
+    row.accessory_Wh_per_mi = wh_per_mi(s.energy.accessory_J, s.distance_m);
     row.cycle_tolerance_violation_s = s.cycle_tolerance_violation_s;
     row.within_bound = std::abs(row.error_percent) <= o.max_error_percent && s.cycle_tolerance_violation_s == 0.0;
   });
@@ -116,6 +117,17 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
   if (!result.rows.empty()) {
     result.mean_error_percent = sum / static_cast<double>(result.rows.size());
     result.mean_abs_error_percent = sum_abs / static_cast<double>(result.rows.size());
+  }
+  for (const ValidationRow& r : result.rows) {
+    auto it = std::find_if(result.by_cycle.begin(), result.by_cycle.end(), [&](const CycleBias& b) { return b.cycle == r.cycle; });
+    if (it == result.by_cycle.end()) it = result.by_cycle.insert(it, CycleBias{r.cycle});
+    ++it->points;
+    it->mean_error_percent += r.error_percent;
+    it->mean_abs_error_percent += std::abs(r.error_percent);
+  }
+  for (CycleBias& b : result.by_cycle) {
+    b.mean_error_percent /= b.points;
+    b.mean_abs_error_percent /= b.points;
   }
   return result;
 }
@@ -143,11 +155,20 @@ nlohmann::json validation_json(const ValidationResult& r) {
                     {"model_wall_Wh_per_mi", row.model_wall_Wh_per_mi},
                     {"epa_wall_Wh_per_mi", row.epa_wall_Wh_per_mi},
                     {"error_percent", row.error_percent},
+                    {"accessory_Wh_per_mi", row.accessory_Wh_per_mi},
                     {"cycle_tolerance_violation_s", row.cycle_tolerance_violation_s},
                     {"within_bound", row.within_bound},
                     {"source", row.source}});
   }
+  nlohmann::json by_cycle = nlohmann::json::array();
+  for (const CycleBias& b : r.by_cycle) {
+    by_cycle.push_back({{"cycle", b.cycle},
+                        {"points", b.points},
+                        {"mean_error_percent", b.mean_error_percent},
+                        {"mean_abs_error_percent", b.mean_abs_error_percent}});
+  }
   return {{"rows", rows},
+          {"by_cycle", by_cycle},
           {"mean_error_percent", r.mean_error_percent},
           {"mean_abs_error_percent", r.mean_abs_error_percent},
           {"max_abs_error_percent", r.max_abs_error_percent},

@@ -41,12 +41,23 @@ struct ValidationRow {
   double epa_wall_Wh_per_mi = 0.0;
   double epa_battery_Wh_per_mi = 0.0;    ///< EPA wall x the car's charger efficiency
   double error_percent = 0.0;            ///< model wall against EPA wall
+  double accessory_Wh_per_mi = 0.0;      ///< the accessory load's share of the model's battery energy
   double cycle_tolerance_violation_s = 0.0;
   bool within_bound = false;
 };
 
+/// The bias of one cycle over every vehicle: a cycle-dependent miss (town against highway) is a
+/// model's signature that a mean over both cycles hides.
+struct CycleBias {
+  std::string cycle;
+  int points = 0;
+  double mean_error_percent = 0.0;
+  double mean_abs_error_percent = 0.0;
+};
+
 struct ValidationResult {
   std::vector<ValidationRow> rows;
+  std::vector<CycleBias> by_cycle;  ///< in the order the cycles first appear in the reference
   double mean_error_percent = 0.0;
   double mean_abs_error_percent = 0.0;
   double max_abs_error_percent = 0.0;
