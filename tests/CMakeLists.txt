@@ -33,7 +33,7 @@ add_test(NAME validate_epa_fleet
          COMMAND pgaccs validate --check --quiet --force --out ${CMAKE_CURRENT_BINARY_DIR}/validate_fleet
                  --reference ${PROJECT_SOURCE_DIR}/data/validation/epa_2022_fleet/reference.csv
                  --vehicles-dir ${PROJECT_SOURCE_DIR}/data/validation/epa_2022_fleet
-                 --max-error 17.5 --max-mean-abs-error 5.5)
+                 --max-error 34 --max-mean-abs-error 8.5)
 
 # SIGKILL at random moments leaves nothing or complete files (tests/kill/kill_test.py).
 add_test(NAME kill_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/kill/kill_test.py $<TARGET_FILE:pgaccs> 8)

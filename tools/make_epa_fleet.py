@@ -18,6 +18,9 @@ The recipe (docs/validation.md gives the reasons):
   radius; otherwise the radius is the median of those (only the rotating mass uses it);
 - peak power: the rated horsepower; peak torque: the driven axle's grip, mu g M / 2 at the tyre
   (mu = 1, half the test mass on the driven axle), through the ratio (the list gives no torque);
+- all-wheel drive (drive code A or 4): two equal permanent-magnet units, one per axle, each half
+  the rated power and its axle's grip, at the same ratio, shared by the least-loss split; part-time
+  four-wheel drive (P) and multi-speed gearboxes are skipped;
 - top motor speed: N/V x 100 mi/h; machine: permanent magnet, except BMW's 5th-generation eDrive
   (i4 eDrive40: externally excited); pack: base_ev.toml's cell at 75 kWh and 360 V (not in the list);
 - everything else: base_ev.toml, as for the library.
@@ -69,8 +72,10 @@ def read_cycle(path):
 def highway_consistency(r0, tests, etw, cycle):
     """A configuration whose highway result cannot be an EV's: the wall energy against the net
     road-load work of the HWFET (target coefficients and test mass, 1 Hz). The HWFET is almost all
-    cruise, so the ratio is 1 / (charger x pack x drive unit efficiency); for an EV it lies in
-    1.1-1.6 (a wall-to-wheel efficiency of 62-91 %). Outside it the line is not a consistent test."""
+    cruise, so the ratio is 1 / (charger x pack x drive unit and gear efficiency). Its bounds come
+    from each component's floor and ceiling, not from the list: at least 0.80 x 0.95 x 0.75 = 57 %,
+    at most 0.95 x 0.99 x 0.95 = 89 %, a ratio of 1.1-1.75. Outside them the line is not a
+    consistent test of an EV."""
     a, b, c = (float(x) for x in r0[54:57])
     work_J, dist_m = 0.0, 0.0
     for k in range(len(cycle) - 1):
@@ -82,9 +87,9 @@ def highway_consistency(r0, tests, etw, cycle):
     road_Wh_per_mi = work_J / 3600 / (dist_m / 1609.344)
     wall = sum(wh for _, wh, _ in tests) / len(tests)
     ratio = wall / road_Wh_per_mi
-    if not 1.1 <= ratio <= 1.6:
+    if not 1.1 <= ratio <= 1.75:
         return (f'HWFET wall energy {wall:.0f} Wh/mi is {ratio:.2f} x the road-load work {road_Wh_per_mi:.0f} Wh/mi: '
-                f'a wall-to-wheel efficiency of {100 / ratio:.0f} %, outside an EV\'s 62-91 %')
+                f'a wall-to-wheel efficiency of {100 / ratio:.0f} %, outside an EV\'s 57-91 %')
     return None
 
 
@@ -108,8 +113,9 @@ def main():
         name = f'{r0[3]} {r0[4]} (vehicle {r0[5]}, configuration {r0[6]}, {r0[21]} lb)'
         lines = '+'.join(str(n) for n, _ in tests)
         reason = None
-        if r0[17] not in ('F', 'R'):
-            reason = f'{r0[18]}: more than one drive unit, and a pgaccs car has one motor'
+        two_units = r0[17] in ('A', '4')
+        if r0[17] not in ('F', 'R', 'A', '4'):
+            reason = f'{r0[18]}: more than two drive units or a transfer case (the list does not say which)'
         elif int(float(r0[15] or 1)) != 1:
             reason = f'{r0[15]}-speed gearbox: the list gives no gear ratios'
         nv = float(r0[23])
@@ -142,7 +148,7 @@ def main():
         w_per_v = nv * math.pi / 30 / MPH  # motor rad/s per m/s
         if ratio_listed not in PLACEHOLDER_RATIOS:
             radii.append(ratio_listed / w_per_v)
-        built.append((key, name, r0, results, ratio_listed, w_per_v, hp, etw))
+        built.append((key, name, r0, results, ratio_listed, w_per_v, hp, etw, two_units))
     r_median = statistics.median(radii)
     os.makedirs(dst, exist_ok=True)
     ref = ['# EPA unadjusted dynamometer results (charge-depleting UDDS and HWFET) at the wall for every EV',
@@ -151,20 +157,28 @@ def main():
            f'# Source: {SRC}.',
            'vehicle,cycle,mpge,wall_Wh_per_mi,source_row,unit_read']
     keys = set()
-    for key, name, r0, results, ratio_listed, w_per_v, hp, etw in built:
+    for key, name, r0, results, ratio_listed, w_per_v, hp, etw, two_units in built:
         k = slug(f'{r0[3]}_{r0[4]}_{r0[5]}_{r0[6]}')
         assert k not in keys, k
         keys.add(k)
         real_ratio = ratio_listed not in PLACEHOLDER_RATIOS
         r = ratio_listed / w_per_v if real_ratio else r_median
         ratio = w_per_v * r
-        p_kw = hp * 0.7457
-        torque = 0.5 * G * etw * r / ratio  # mu = 1 on the driven axle's half of the test mass
+        units = 2 if two_units else 1
+        p_kw = hp * 0.7457 / units
+        torque = 0.5 * G * etw * r / ratio  # mu = 1 on each driven axle's half of the test mass
         rpm_max = float(r0[23]) * 100.0
         fac = 1 + (4 * J_WHEEL + J_ROTOR * ratio ** 2) / (r ** 2 * etw)
         machine = 'externally_excited' if any(s in r0[4] for s in EXTERNALLY_EXCITED) else 'permanent_magnet'
         radius_src = (f'from the axle ratio {ratio_listed} and N/V {r0[23]}' if real_ratio
                       else f'the median of the list\'s real-ratio cars (axle ratio {ratio_listed} is a placeholder)')
+        second = (f'''[second_drive_unit]                     # {r0[18]}: a second, equal unit on the other axle
+machine = "permanent_magnet"
+power_max_kW = {p_kw:.1f}
+torque_max_Nm = {torque:.0f}
+split = "least_loss"
+
+''' if two_units else '')
         toml = f'''# {name}: built by tools/make_epa_fleet.py from the EPA 2022 test car list alone
 # ({SRC}), lines {'+'.join(str(n) for rs in results.values() for n, _, _ in rs)}. Nothing in it is chosen per car.
 extends = "../../../vehicles/base_ev.toml"
@@ -184,11 +198,11 @@ ratio = {ratio:.4f}                       # N/V {r0[23]} rpm per mi/h at this ra
 
 [motor]
 machine = "{machine}"
-power_max_kW = {p_kw:.1f}                # {hp:g} rated hp
+power_max_kW = {p_kw:.1f}                # {hp:g} rated hp{' / 2: two equal units' if two_units else ''}
 torque_max_Nm = {torque:.0f}               # the driven axle's grip: 0.5 g M r / i
 speed_max_rpm = {rpm_max:.0f}              # N/V x 100 mi/h
 
-[battery]
+{second}[battery]
 energy_kWh = 75.0                       # not in the list: a class value
 nominal_voltage_V = 360.0
 '''

@@ -50,7 +50,7 @@ def test_a_highway_result_no_ev_could_give_is_refused():
     road = work / 3600 / (dist / 1609.344)
     assert fleet.highway_consistency(car, [(1, 1.3 * road, "MPGe")], etw, cycle) is None
     why = fleet.highway_consistency(car, [(1, 1.8 * road, "MPGe")], etw, cycle)
-    assert why is not None and "56 %" in why
+    assert why is not None and "56 %" in why and "57-91" in why
 
 
 def test_the_fleet_reference_names_a_car_file_for_every_configuration():
