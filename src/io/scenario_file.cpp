@@ -41,6 +41,7 @@ struct VehicleDraft {
   VehicleParams params;
   CellDraft cells;
   std::optional<LossMap> motor_map;  // from a file; otherwise built from the loss model
+  std::optional<LossMap> second_motor_map;  // the second drive unit's, likewise
   bool single_speed = false;
   std::set<std::string> files;  // vehicle files read, to refuse an `extends` loop
   // Where `road_load.model = "coastdown"` was set: a base file may choose the model and leave the
@@ -113,8 +114,8 @@ void read_battery_curves_csv(const std::string& path, CellData& c) {
   if (c.soc.size() < 2) throw InputError(fmt::format("{}: battery curves need at least two rows", path));
 }
 
-void read_motor(TomlSection t, VehicleDraft& d) {
-  MotorParams& m = d.params.motor;
+// A drive unit's keys: [motor], and [second_drive_unit] (which also takes ratio, split, decoupler).
+void read_motor(TomlSection& t, MotorParams& m, std::optional<LossMap>& map) {
   static const std::map<std::string, MachineType> kMachine{{"induction", MachineType::Induction},
                                                            {"permanent_magnet", MachineType::PermanentMagnet},
                                                            {"externally_excited", MachineType::ExternallyExcited}};
@@ -174,11 +175,44 @@ void read_motor(TomlSection t, VehicleDraft& d) {
   }
   lm.finish();
   if (auto p = t.path("loss_map_file")) {
-    d.motor_map = load_motor_map_csv(*p);
+    map = load_motor_map_csv(*p);
     m.loss_kind = LossModelKind::MapFile;
   }
   if (t.has("loss_map_file") && t.has("loss_model")) {
     t.fail("loss_model", "cannot be given together with loss_map_file (which one should win?)");
+  }
+}
+
+void read_motor(TomlSection t, VehicleDraft& d) {
+  read_motor(t, d.params.motor, d.motor_map);
+  t.finish();
+}
+
+// The second axle's drive unit: keys not given are the first unit's (as read so far).
+void read_second_drive_unit(TomlSection t, VehicleDraft& d) {
+  if (!t.present()) return;
+  VehicleParams& v = d.params;
+  if (!v.second_drive_unit) {
+    SecondDriveUnitParams s;
+    s.motor = v.motor;
+    s.ratio = v.gearbox.final_drive_ratio * v.gearbox.ratios.front();
+    v.second_drive_unit = s;
+    d.second_motor_map = d.motor_map;
+  }
+  SecondDriveUnitParams& s = *v.second_drive_unit;
+  read_motor(t, s.motor, d.second_motor_map);
+  s.ratio = t.number("ratio", s.ratio, Range::left_open(0.0, 100.0));
+  static const std::map<std::string, TorqueSplit> kSplit{{"least_loss", TorqueSplit::LeastLoss},
+                                                         {"primary_first", TorqueSplit::PrimaryFirst}};
+  const std::string split = t.string("split", name_of(kSplit, s.split), {"least_loss", "primary_first"});
+  if (!split.empty()) s.split = kSplit.at(split);
+  s.decoupler = t.boolean("decoupler", s.decoupler);
+  for (const char* k : {"inverter_on_at_zero_torque", "drag_with_inverter_off"}) {
+    if (t.has(k)) t.fail(k, "is the car's, set in [motor] (both units follow it)");
+  }
+  if (v.gearbox.ratios.size() != 1) {
+    t.fail("ratio", fmt::format("a second drive unit needs a single-speed gearbox ([gearbox] has {} gears)",
+                                v.gearbox.ratios.size()));
   }
   t.finish();
 }
@@ -362,6 +396,7 @@ void read_vehicle_table(TomlSection& t, VehicleDraft& d) {
   read_road_load(t.section("road_load"), d);
   read_gearbox_and_shift(t, d);
   read_motor(t.section("motor"), d);
+  read_second_drive_unit(t.section("second_drive_unit"), d);
   read_battery(t.section("battery"), d);
 
   TomlSection br = t.section("brakes");
@@ -415,6 +450,18 @@ void finalize_vehicle(VehicleDraft& d, std::vector<std::string>* warnings) {
     rebuild_loss_map(m);
   }
   build_spin_losses(m);
+  if (v.second_drive_unit) {
+    MotorParams& m2 = v.second_drive_unit->motor;
+    m2.drag_with_inverter_off = m.drag_with_inverter_off;
+    m2.inverter_on_at_zero_torque = m.inverter_on_at_zero_torque;
+    if (d.second_motor_map) {
+      m2.losses = *d.second_motor_map;
+    } else {
+      rebuild_loss_map(m2);
+    }
+    build_spin_losses(m2);
+    m = pair_drive_units(m, overall_ratio(v.gearbox, 1), *v.second_drive_unit);
+  }
   if (warnings) {
     // Can the pack feed the motor's peak? (an energy cell's high resistance often cannot)
     const double w_peak = m.power_max_W / m.torque_max_Nm;

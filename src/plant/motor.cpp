@@ -140,6 +140,7 @@ void rebuild_loss_map(MotorParams& p) {
 }
 
 void build_spin_losses(MotorParams& p) {
+  if (p.loss_kind == LossModelKind::DriveUnitPair) return;  // the pair's own sum of what each unit drags
   const bool magnets = p.machine == MachineType::PermanentMagnet;
   std::vector<double> loss(kSpinPoints);
   for (int j = 0; j < kSpinPoints; ++j) {
@@ -158,6 +159,8 @@ void build_spin_losses(MotorParams& p) {
         // At zero torque a magnet machine's flux is the magnets' own: its iron terms are the
         // open-circuit loss. Nothing separable drags a machine without magnets.
         l = magnets ? p.power_max_W * p.spin_loss_share * p.physical.open_circuit_share(sigma) : 0.0;
+        break;
+      case LossModelKind::DriveUnitPair:
         break;
       case LossModelKind::MapFile:
         l = magnets ? p.spin_loss_share * std::max(0.0, p.losses.loss_W(0.0, w) - p.losses.loss_W(0.0, 0.0)) : 0.0;

@@ -28,6 +28,7 @@ enum class LossModelKind : std::uint8_t {
   Normalized,     ///< fractions of rated power at T / T_max and omega / omega_base: scales with the machine
   MapFile,        ///< a measured torque x speed map from a file
   Physical,       ///< loss terms of distinct physical causes, fitted to measured maps (docs/drive-unit-losses.md)
+  DriveUnitPair,  ///< two drive units seen as one (plant/drive_unit_pair.h): map and spin losses built there
 };
 
 /// Larminie & Lowry's loss model, P_loss = k_c T^2 + k_i omega + k_w omega^3 + C

@@ -24,6 +24,7 @@
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/energy/electrical_loads.h"
 #include "pgaccs/plant/brake.h"
+#include "pgaccs/plant/drive_unit_pair.h"
 #include "pgaccs/plant/gearbox.h"
 #include "pgaccs/plant/motor.h"
 #include "pgaccs/plant/shift_strategy.h"
@@ -43,7 +44,8 @@ struct VehicleParams {
   VehicleBodyParams body;
   GearboxParams gearbox;
   ShiftParams shift;
-  MotorParams motor;
+  MotorParams motor;  ///< with a second drive unit: the two as one equivalent unit (plant/drive_unit_pair.h)
+  std::optional<SecondDriveUnitParams> second_drive_unit;  ///< the second axle's unit as given, if any
   BatteryParams battery = BatteryParams::default_pack();
   BrakeParams brakes;
   AccessoryParams accessory;
