@@ -168,7 +168,13 @@ def main():
         p_kw = hp * 0.7457 / units
         torque = 0.5 * G * etw * r / ratio  # mu = 1 on each driven axle's half of the test mass
         rpm_max = float(r0[23]) * 100.0
-        fac = 1 + (4 * J_WHEEL + J_ROTOR * ratio ** 2) / (r ** 2 * etw)
+        # The dynamometer's inertia (40 CFR 1066.410(h)(1)): ETW on a two-wheel-drive dynamometer,
+        # where only the driven axle's wheels turn; 0.985 ETW on a four-wheel-drive one, where all
+        # four and both units turn.
+        if two_units:
+            fac = (0.985 * etw + (4 * J_WHEEL + 2 * J_ROTOR * ratio ** 2) / r ** 2) / etw
+        else:
+            fac = 1 + (2 * J_WHEEL + J_ROTOR * ratio ** 2) / (r ** 2 * etw)
         machine = 'externally_excited' if any(s in r0[4] for s in EXTERNALLY_EXCITED) else 'permanent_magnet'
         radius_src = (f'from the axle ratio {ratio_listed} and N/V {r0[23]}' if real_ratio
                       else f'the median of the list\'s real-ratio cars (axle ratio {ratio_listed} is a placeholder)')
@@ -185,7 +191,7 @@ extends = "../../../vehicles/base_ev.toml"
 name = "{k}"
 description = {json.dumps(name)}
 mass_kg = {etw:.1f}                     # equivalent test weight {r0[21]} lb
-rotating_mass_factor = {fac:.4f}       # 1 + (4 J_wheel + J_rotor i^2) / (r^2 M), as the library
+rotating_mass_factor = {fac:.4f}       # {'(0.985 M + (4 J_wheel + 2 J_rotor i^2) / r^2) / M: a 4WD dynamometer' if two_units else '1 + (2 J_wheel + J_rotor i^2) / (r^2 M): a 2WD dynamometer'}
 wheel_radius_m = {r:.4f}                # {radius_src}
 
 [road_load]                             # EPA target coefficients

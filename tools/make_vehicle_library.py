@@ -85,7 +85,9 @@ for c in cars:
         w=c['vtop']/3.6*ratio/r; rpm=w*30/math.pi; rpm_line=f'speed_max_rpm = {rpm:.0f}              # at the top speed: {c["vtop"]} km/h x {ratio} / r ({c["vtop_src"]})'
     else:
         rpm=c['rpm']; rpm_line=f'speed_max_rpm = {rpm}              # {c["rpm_src"]}'
-    fac=1+(4*JW/r**2 + JM*ratio**2/r**2)/m
+    # On a two-wheel-drive dynamometer (40 CFR 1066.410(h)(1)(i): inertia = ETW) only the driven
+    # axle's two wheels turn with the rolls; the others stand still.
+    fac=1+(2*JW/r**2 + JM*ratio**2/r**2)/m
     ucyc, hcyc = c['rows']
     urow=rows[ucyc-1]; hrow=rows[hcyc-1]
     assert 'UDDS' in urow[34] and 'Highway' in hrow[34], (urow[34],hrow[34])
@@ -95,7 +97,7 @@ extends = "base_ev.toml"
 name = "{c["key"]}"
 description = "{c["name"]}"
 mass_kg = {m:.1f}                     # EPA equivalent test weight {c["etw"]} lb (row {ucyc}), the dynamometer's inertia
-# M_e / M = 1 + (4 J_wheel + J_rotor i^2) / (r^2 M): J_wheel = {JW} kg m^2 (FASTSim), J_rotor = {JM} kg m^2
+# M_e / M = 1 + (2 J_wheel + J_rotor i^2) / (r^2 M), the driven wheels only (a 2WD dynamometer): J_wheel = {JW} kg m^2 (FASTSim), J_rotor = {JM} kg m^2
 # (EPA ALPHA 2018 Bolt EDU package), i = {ratio}, r = {r:.4f} m
 rotating_mass_factor = {fac:.4f}
 wheel_radius_m = {r:.4f}                # {c["tyre"][0]}/{c["tyre"][1]}R{c["tyre"][2]} tyres (manufacturer), unloaded radius
