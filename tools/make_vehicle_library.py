@@ -133,3 +133,13 @@ energy_kWh = {c["E"]}
         wh=sum(wall_wh_per_mi(n) for n in lines)/len(lines)
         val+=f'{c["key"]},{cyc},{33705/wh:.2f},{wh:.2f},{"+".join(str(n) for n in lines)}\n'
 open(os.path.join(ROOT, 'data/validation/epa_2022_unadjusted.csv'),'w').write(val)
+# The dynamometer set coefficients beside the target ones: target - set is what the car's own
+# driveline and tyres absorb on the rolls, an upper bound on its drive unit's drag
+# (tools/spin_drag_bounds.py, docs/drive-unit-losses.md).
+rl='# EPA target and dynamometer set coefficients (lbf, lbf/(mi/h), lbf/(mi/h)^2) of each library car\n'
+rl+=f'# (its UDDS line). Source: {FS}.\n'
+rl+='vehicle,target_A_lbf,target_B_lbf_per_mph,target_C_lbf_per_mph2,set_A_lbf,set_B_lbf_per_mph,set_C_lbf_per_mph2,source_row\n'
+for c in cars:
+    row=rows[c['rows'][0]-1]
+    rl+=f'{c["key"]},{",".join(row[54:60])},{c["rows"][0]}\n'
+open(os.path.join(ROOT, 'data/validation/epa_2022_road_load.csv'),'w').write(rl)
