@@ -137,7 +137,7 @@ def test_the_reference_vehicle_file_holds_every_key_of_its_car():
                     "vehicle.battery.discharge_power_max_kW", "vehicle.road_load.A_N", "vehicle.road_load.B_N_per_mps",
                     "vehicle.road_load.C_N_per_mps2"} | {k for k in read_for_the_car
                                                         if re.match(r"vehicle\.motor\.loss_model\.(constant|copper|"
-                                                                    r"inverter|iron|windage)$", k)}
+                                                                    r"inverter|iron|windage|standing|conduction|field_weakening|hysteresis|eddy)$", k)}
     missing = [k for k in sorted(read_for_the_car - other_models)
                if not re.search(r"^" + re.escape(k.split(".")[-1]) + r"\s*=", text, re.M)]
     assert missing == [], "vehicles/dclass_sedan.toml lacks keys its header promises"

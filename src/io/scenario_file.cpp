@@ -151,28 +151,25 @@ void read_motor(TomlSection& t, MotorParams& m, std::optional<LossMap>& map) {
       }
     }
   }
-  if (m.loss_kind == LossModelKind::Normalized) {
-    NormalizedLossCoefficients& n = m.normalized;
-    n.constant = lm.number("constant", n.constant, Range::closed(0.0, 1.0));
-    n.inverter = lm.number("inverter", n.inverter, Range::closed(0.0, 1.0));
-    n.copper = lm.number("copper", n.copper, Range::closed(0.0, 1.0));
-    n.iron = lm.number("iron", n.iron, Range::closed(0.0, 1.0));
-    n.windage = lm.number("windage", n.windage, Range::closed(0.0, 1.0));
-  } else if (m.loss_kind == LossModelKind::Physical) {
-    PhysicalLossCoefficients& q = m.physical;
-    q.standing = lm.number("standing", q.standing, Range::closed(0.0, 1.0));
-    q.conduction = lm.number("conduction", q.conduction, Range::closed(0.0, 1.0));
-    q.copper = lm.number("copper", q.copper, Range::closed(0.0, 1.0));
-    q.field_weakening = lm.number("field_weakening", q.field_weakening, Range::closed(0.0, 10.0));
-    q.hysteresis = lm.number("hysteresis", q.hysteresis, Range::closed(0.0, 1.0));
-    q.eddy = lm.number("eddy", q.eddy, Range::closed(0.0, 1.0));
-  } else {
-    LossModelCoefficients& c = m.loss_model;
-    c.copper_k_c = lm.number("copper_k_c", c.copper_k_c, Range::closed(0.0, 100.0));
-    c.iron_k_i = lm.number("iron_k_i", c.iron_k_i, Range::closed(0.0, 100.0));
-    c.windage_k_w = lm.number("windage_k_w", c.windage_k_w, Range::closed(0.0, 1.0));
-    c.constant_C_W = lm.number("constant_C_W", c.constant_C_W, Range::closed(0.0, 100000.0));
-  }
+  // Every kind's keys are read (so that each is known and has its default); the active kind uses its own.
+  NormalizedLossCoefficients& n = m.normalized;
+  n.constant = lm.number("constant", n.constant, Range::closed(0.0, 1.0));
+  n.inverter = lm.number("inverter", n.inverter, Range::closed(0.0, 1.0));
+  n.iron = lm.number("iron", n.iron, Range::closed(0.0, 1.0));
+  n.windage = lm.number("windage", n.windage, Range::closed(0.0, 1.0));
+  PhysicalLossCoefficients& q = m.physical;
+  double& copper = m.loss_kind == LossModelKind::Physical ? q.copper : n.copper;  // a key of both
+  copper = lm.number("copper", copper, Range::closed(0.0, 1.0));
+  q.standing = lm.number("standing", q.standing, Range::closed(0.0, 1.0));
+  q.conduction = lm.number("conduction", q.conduction, Range::closed(0.0, 1.0));
+  q.field_weakening = lm.number("field_weakening", q.field_weakening, Range::closed(0.0, 10.0));
+  q.hysteresis = lm.number("hysteresis", q.hysteresis, Range::closed(0.0, 1.0));
+  q.eddy = lm.number("eddy", q.eddy, Range::closed(0.0, 1.0));
+  LossModelCoefficients& c = m.loss_model;
+  c.copper_k_c = lm.number("copper_k_c", c.copper_k_c, Range::closed(0.0, 100.0));
+  c.iron_k_i = lm.number("iron_k_i", c.iron_k_i, Range::closed(0.0, 100.0));
+  c.windage_k_w = lm.number("windage_k_w", c.windage_k_w, Range::closed(0.0, 1.0));
+  c.constant_C_W = lm.number("constant_C_W", c.constant_C_W, Range::closed(0.0, 100000.0));
   lm.finish();
   if (auto p = t.path("loss_map_file")) {
     map = load_motor_map_csv(*p);
@@ -211,7 +208,7 @@ void read_second_drive_unit(TomlSection t, VehicleDraft& d) {
     if (t.has(k)) t.fail(k, "is the car's, set in [motor] (both units follow it)");
   }
   if (v.gearbox.ratios.size() != 1) {
-    t.fail("ratio", fmt::format("a second drive unit needs a single-speed gearbox ([gearbox] has {} gears)",
+    t.fail("ratio", fmt::format("cannot be used: a second drive unit needs a single-speed gearbox ([gearbox] has {} gears)",
                                 v.gearbox.ratios.size()));
   }
   t.finish();
