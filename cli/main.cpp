@@ -340,9 +340,13 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
                  row.epa_wall_Wh_per_mi, row.error_percent,
                  row.within_bound ? "" : (row.cycle_tolerance_violation_s > 0.0 ? "  outside the cycle's tolerance" : "  MISS"));
     }
-    for (const CycleBias& b : r.by_cycle) {
-      fmt::print("{}: mean error {:+.1f} %, mean absolute error {:.1f} % over {} vehicles\n", b.cycle, b.mean_error_percent,
+    for (const SubsetError& b : r.by_cycle) {
+      fmt::print("{}: mean error {:+.1f} %, mean absolute error {:.1f} % over {} vehicles\n", b.name, b.mean_error_percent,
                  b.mean_abs_error_percent, b.points);
+    }
+    for (const SubsetError& b : r.by_group) {
+      fmt::print("group {}: mean error {:+.1f} %, mean absolute error {:.1f} %, largest {:.1f} % over {} points\n", b.name,
+                 b.mean_error_percent, b.mean_abs_error_percent, b.max_abs_error_percent, b.points);
     }
     double accessory_lo = 1e300, accessory_hi = 0.0;
     for (const ValidationRow& row : r.rows) {

@@ -150,12 +150,18 @@ def main():
             radii.append(ratio_listed / w_per_v)
         built.append((key, name, r0, results, ratio_listed, w_per_v, hp, etw, two_units))
     r_median = statistics.median(radii)
+    # The library's configurations (their UDDS lines in the library's reference) form a group of their own.
+    library_rows = set()
+    for line in open(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'data', 'validation', 'epa_2022_unadjusted.csv')):
+        if line.startswith('#') or line.startswith('vehicle,'):
+            continue
+        library_rows |= {int(x) for x in line.strip().split(',')[4].split('+')}
     os.makedirs(dst, exist_ok=True)
     ref = ['# EPA unadjusted dynamometer results (charge-depleting UDDS and HWFET) at the wall for every EV',
            '# configuration of the EPA 2022 test car list that tools/make_epa_fleet.py can build; repeat tests',
            '# averaged as energy per distance; unit as read (MPGe, or kWh/100 mi where the MPG column holds it).',
            f'# Source: {SRC}.',
-           'vehicle,cycle,mpge,wall_Wh_per_mi,source_row,unit_read']
+           'vehicle,cycle,mpge,wall_Wh_per_mi,source_row,unit_read,groups']
     keys = set()
     for key, name, r0, results, ratio_listed, w_per_v, hp, etw, two_units in built:
         k = slug(f'{r0[3]}_{r0[4]}_{r0[5]}_{r0[6]}')
@@ -217,7 +223,8 @@ nominal_voltage_V = 360.0
             rs = results[code]
             wh = sum(x for _, x, _ in rs) / len(rs)
             units = sorted({u for _, _, u in rs})
-            ref.append(f'{k},{cyc},{33705 / wh:.2f},{wh:.2f},{"+".join(str(n) for n, _, _ in rs)},{"/".join(units)}')
+            groups = ['two_units' if two_units else 'one_unit'] + (['library'] if library_rows & set(n for n, _, _ in results[UDDS]) else [])
+            ref.append(f'{k},{cyc},{33705 / wh:.2f},{wh:.2f},{"+".join(str(n) for n, _, _ in rs)},{"/".join(units)},{"+".join(groups)}')
     open(os.path.join(dst, 'reference.csv'), 'w').write('\n'.join(ref) + '\n')
     with open(os.path.join(dst, 'skipped.csv'), 'w', newline='') as f:
         w = csv.writer(f)

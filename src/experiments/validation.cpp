@@ -30,6 +30,7 @@ std::vector<ValidationReferencePoint> load_validation_reference(const std::strin
   const CsvTextTable t = read_csv_text_table(path);
   const std::size_t vehicle = t.required_column("vehicle"), cycle = t.required_column("cycle");
   const std::size_t wall = t.required_column("wall_Wh_per_mi"), row = t.required_column("source_row");
+  const int groups = t.column("groups");
   const std::vector<std::string> cycles = builtin_cycle_names();
   std::vector<ValidationReferencePoint> points;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -47,6 +48,19 @@ std::vector<ValidationReferencePoint> load_validation_reference(const std::strin
                                    p.wall_Wh_per_mi));
     }
     p.source = fmt::format("{} row {}", fs::path(path).filename().string(), t.rows[r][row]);
+    if (groups >= 0 && !t.rows[r][static_cast<std::size_t>(groups)].empty()) {
+      const std::string& text = t.rows[r][static_cast<std::size_t>(groups)];
+      for (std::size_t a = 0; a <= text.size();) {
+        const std::size_t b = std::min(text.find('+', a), text.size());
+        const std::string g = text.substr(a, b - a);
+        if (g.empty() || g.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
+          throw InputError(fmt::format("{}: column 'groups' = '{}' must be names of a-z, 0-9 and _ joined by '+'",
+                                       t.where(r), text));
+        }
+        p.groups.push_back(g);
+        a = b + 1;
+      }
+    }
     points.push_back(std::move(p));
   }
   return points;
@@ -99,6 +113,7 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     row.vehicle = points[i].vehicle;
     row.cycle = points[i].cycle;
     row.source = points[i].source;
+    row.groups = points[i].groups;
     row.model_battery_Wh_per_mi = wh_per_mi(s.energy.battery_chemical_J, s.distance_m);
     row.model_wall_Wh_per_mi = wh_per_mi(s.wall_energy_J(), s.distance_m);
     row.epa_wall_Wh_per_mi = points[i].wall_Wh_per_mi;
@@ -118,16 +133,23 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     result.mean_error_percent = sum / static_cast<double>(result.rows.size());
     result.mean_abs_error_percent = sum_abs / static_cast<double>(result.rows.size());
   }
-  for (const ValidationRow& r : result.rows) {
-    auto it = std::find_if(result.by_cycle.begin(), result.by_cycle.end(), [&](const CycleBias& b) { return b.cycle == r.cycle; });
-    if (it == result.by_cycle.end()) it = result.by_cycle.insert(it, CycleBias{r.cycle});
+  auto add = [](std::vector<SubsetError>& subsets, const std::string& name, double error_percent) {
+    auto it = std::find_if(subsets.begin(), subsets.end(), [&](const SubsetError& b) { return b.name == name; });
+    if (it == subsets.end()) it = subsets.insert(it, SubsetError{name});
     ++it->points;
-    it->mean_error_percent += r.error_percent;
-    it->mean_abs_error_percent += std::abs(r.error_percent);
+    it->mean_error_percent += error_percent;
+    it->mean_abs_error_percent += std::abs(error_percent);
+    it->max_abs_error_percent = std::max(it->max_abs_error_percent, std::abs(error_percent));
+  };
+  for (const ValidationRow& r : result.rows) {
+    add(result.by_cycle, r.cycle, r.error_percent);
+    for (const std::string& g : r.groups) add(result.by_group, g, r.error_percent);
   }
-  for (CycleBias& b : result.by_cycle) {
-    b.mean_error_percent /= b.points;
-    b.mean_abs_error_percent /= b.points;
+  for (std::vector<SubsetError>* subsets : {&result.by_cycle, &result.by_group}) {
+    for (SubsetError& b : *subsets) {
+      b.mean_error_percent /= b.points;
+      b.mean_abs_error_percent /= b.points;
+    }
   }
   return result;
 }
@@ -135,12 +157,12 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
 std::string validation_csv(const ValidationResult& r) {
   std::string out =
       "vehicle,cycle,model_battery_Wh_per_mi,epa_battery_Wh_per_mi,model_wall_Wh_per_mi,epa_wall_Wh_per_mi,"
-      "error_percent,cycle_tolerance_violation_s,within_bound,source\n";
+      "error_percent,cycle_tolerance_violation_s,within_bound,source,groups\n";
   for (const ValidationRow& row : r.rows) {
-    out += fmt::format("{},{},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{},{}\n", row.vehicle, row.cycle,
+    out += fmt::format("{},{},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{}\n", row.vehicle, row.cycle,
                        row.model_battery_Wh_per_mi, row.epa_battery_Wh_per_mi, row.model_wall_Wh_per_mi,
                        row.epa_wall_Wh_per_mi, row.error_percent, row.cycle_tolerance_violation_s,
-                       row.within_bound ? "yes" : "no", row.source);
+                       row.within_bound ? "yes" : "no", row.source, fmt::join(row.groups, "+"));
   }
   return out;
 }
@@ -158,17 +180,23 @@ nlohmann::json validation_json(const ValidationResult& r) {
                     {"accessory_Wh_per_mi", row.accessory_Wh_per_mi},
                     {"cycle_tolerance_violation_s", row.cycle_tolerance_violation_s},
                     {"within_bound", row.within_bound},
-                    {"source", row.source}});
+                    {"source", row.source},
+                    {"groups", row.groups}});
   }
-  nlohmann::json by_cycle = nlohmann::json::array();
-  for (const CycleBias& b : r.by_cycle) {
-    by_cycle.push_back({{"cycle", b.cycle},
-                        {"points", b.points},
-                        {"mean_error_percent", b.mean_error_percent},
-                        {"mean_abs_error_percent", b.mean_abs_error_percent}});
-  }
+  auto subsets = [](const std::vector<SubsetError>& list) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const SubsetError& b : list) {
+      out.push_back({{"name", b.name},
+                     {"points", b.points},
+                     {"mean_error_percent", b.mean_error_percent},
+                     {"mean_abs_error_percent", b.mean_abs_error_percent},
+                     {"max_abs_error_percent", b.max_abs_error_percent}});
+    }
+    return out;
+  };
   return {{"rows", rows},
-          {"by_cycle", by_cycle},
+          {"by_cycle", subsets(r.by_cycle)},
+          {"by_group", subsets(r.by_group)},
           {"mean_error_percent", r.mean_error_percent},
           {"mean_abs_error_percent", r.mean_abs_error_percent},
           {"max_abs_error_percent", r.max_abs_error_percent},

@@ -220,5 +220,40 @@ TEST(Validate, CommandReportsWithZeroChecksWithOneAndRefusesWithTwo) {
   std::filesystem::remove_all(out);
 }
 
+// A reference's groups: each subset's statistics are those of its own rows, and a malformed name is
+// refused with the file and line.
+TEST(Validate, EachGroupsErrorsAreThoseOfItsOwnRows) {
+  const auto dir = std::filesystem::temp_directory_path() / "pgaccs_validate_groups";
+  std::filesystem::create_directories(dir);
+  const auto ref = dir / "reference.csv";
+  std::ofstream(ref) << "vehicle,cycle,wall_Wh_per_mi,source_row,groups\n"
+                        "mini_cooper_se_2022,UDDS,190,1,small+city\n"
+                        "mini_cooper_se_2022,HWFET,240,2,small\n"
+                        "nissan_leaf_40kwh_2022,UDDS,200,3,city\n";
+  ValidationOptions o;
+  o.vehicles_dir = repo_path("vehicles");
+  const ValidationResult r = run_validation(load_validation_reference(ref.string()), o);
+  ASSERT_EQ(r.rows.size(), 3u);
+  ASSERT_EQ(r.by_group.size(), 2u);
+  EXPECT_EQ(r.by_group[0].name, "small");
+  EXPECT_EQ(r.by_group[0].points, 2);
+  EXPECT_NEAR(r.by_group[0].mean_error_percent, 0.5 * (r.rows[0].error_percent + r.rows[1].error_percent), 1e-12);
+  EXPECT_EQ(r.by_group[1].name, "city");
+  EXPECT_NEAR(r.by_group[1].max_abs_error_percent,
+              std::max(std::abs(r.rows[0].error_percent), std::abs(r.rows[2].error_percent)), 1e-12);
+  ASSERT_EQ(r.by_cycle.size(), 2u);
+  EXPECT_EQ(r.by_cycle[0].name, "UDDS");
+  EXPECT_EQ(r.by_cycle[0].points, 2);
+  std::ofstream(ref) << "vehicle,cycle,wall_Wh_per_mi,source_row,groups\nmini_cooper_se_2022,UDDS,190,1,Small Cars\n";
+  try {
+    (void)load_validation_reference(ref.string());
+    ADD_FAILURE() << "a malformed group name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("groups"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reference.csv"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace pgaccs

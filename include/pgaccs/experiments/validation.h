@@ -17,10 +17,11 @@ struct ValidationReferencePoint {
   std::string cycle;    ///< a built-in cycle name (UDDS, HWFET)
   double wall_Wh_per_mi = 0.0;
   std::string source;  ///< where the number comes from (the data file's row)
+  std::vector<std::string> groups;  ///< subsets it belongs to (optional column `groups`, names joined by '+')
 };
 
 /// Reads a reference CSV: comment lines (#), then a header with vehicle, cycle, wall_Wh_per_mi and
-/// source_row (extra columns are kept out). @throws InputError naming file, line, column and value
+/// source_row, and optionally groups (names of [a-z0-9_] joined by '+'; other columns are kept out). @throws InputError naming file, line, column and value
 [[nodiscard]] std::vector<ValidationReferencePoint> load_validation_reference(const std::string& path);
 
 struct ValidationOptions {
@@ -40,24 +41,28 @@ struct ValidationRow {
   double model_wall_Wh_per_mi = 0.0;     ///< battery / charger efficiency
   double epa_wall_Wh_per_mi = 0.0;
   double epa_battery_Wh_per_mi = 0.0;    ///< EPA wall x the car's charger efficiency
+  std::vector<std::string> groups;
   double error_percent = 0.0;            ///< model wall against EPA wall
   double accessory_Wh_per_mi = 0.0;      ///< the accessory load's share of the model's battery energy
   double cycle_tolerance_violation_s = 0.0;
   bool within_bound = false;
 };
 
-/// The bias of one cycle over every vehicle: a cycle-dependent miss (town against highway) is a
-/// model's signature that a mean over both cycles hides.
-struct CycleBias {
-  std::string cycle;
+/// The errors over a subset of the points: one cycle over every vehicle (a town/highway split is a
+/// model's signature that a mean over both hides), or one group of the reference (the library's
+/// cars within the whole EPA list, the two-unit cars).
+struct SubsetError {
+  std::string name;
   int points = 0;
   double mean_error_percent = 0.0;
   double mean_abs_error_percent = 0.0;
+  double max_abs_error_percent = 0.0;
 };
 
 struct ValidationResult {
   std::vector<ValidationRow> rows;
-  std::vector<CycleBias> by_cycle;  ///< in the order the cycles first appear in the reference
+  std::vector<SubsetError> by_cycle;  ///< in the order the cycles first appear in the reference
+  std::vector<SubsetError> by_group;  ///< in the order the groups first appear
   double mean_error_percent = 0.0;
   double mean_abs_error_percent = 0.0;
   double max_abs_error_percent = 0.0;
