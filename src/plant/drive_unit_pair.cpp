@@ -2,21 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 namespace pgaccs {
 namespace {
 
 constexpr int kSplitCandidates = 64;  // shares of the torque tried by the least-loss strategy
 
-// A unit's loss at this torque: energised when it gives torque, else what it drags idle.
+// A unit's loss at this torque: energised when it gives torque; idle, what its machine drags with
+// the inverter off (its own spin-loss curve, by machine type), if the car lets it drag at all.
 double unit_loss_W(const MotorParams& m, bool drags_idle, double torque_Nm, double speed_radps) noexcept {
   if (torque_Nm == 0.0) return drags_idle ? m.spin_losses.loss_W(speed_radps) : 0.0;
   return m.losses.loss_W(torque_Nm, speed_radps);
-}
-
-bool idle_drag(const MotorParams& m, ZeroTorqueDrag car_setting, bool decoupler) noexcept {
-  return car_setting == ZeroTorqueDrag::SpinLosses && !decoupler && m.machine == MachineType::PermanentMagnet;
 }
 
 }  // namespace
@@ -29,8 +25,8 @@ TorqueShare split_torque(const MotorParams& primary, double primary_ratio, const
   const double need = std::abs(torque_eq_Nm);
   const double lim_p = torque_limit_Nm(primary, speed_radps);
   const double lim_s = torque_limit_Nm(second.motor, w_s);
-  const bool drag_p = idle_drag(primary, primary.drag_with_inverter_off, false);
-  const bool drag_s = idle_drag(second.motor, primary.drag_with_inverter_off, second.decoupler);
+  const bool drags = primary.drag_with_inverter_off == ZeroTorqueDrag::SpinLosses;  // the car's setting
+  const bool drag_p = drags, drag_s = drags && !second.decoupler;
   auto share = [&](double t_p) {
     t_p = std::min(t_p, lim_p);
     const double t_s = std::min((need - t_p) / k, lim_s);
@@ -57,24 +53,13 @@ MotorParams pair_drive_units(const MotorParams& primary, double primary_ratio, c
   eq.torque_max_Nm = primary.torque_max_Nm + k * second.motor.torque_max_Nm;
   eq.power_max_W = primary.power_max_W + second.motor.power_max_W;
   eq.speed_max_radps = std::min(primary.speed_max_radps, second.motor.speed_max_radps / k);
-  constexpr int kTorquePoints = 121, kSpeedPoints = 101;
-  std::vector<double> torque(kTorquePoints), speed(kSpeedPoints), loss(kTorquePoints * kSpeedPoints);
-  for (int i = 0; i < kTorquePoints; ++i) torque[i] = eq.torque_max_Nm * (2.0 * i / (kTorquePoints - 1) - 1.0);
-  for (int j = 0; j < kSpeedPoints; ++j) speed[j] = eq.speed_max_radps * j / (kSpeedPoints - 1);
-  for (int i = 0; i < kTorquePoints; ++i) {
-    for (int j = 0; j < kSpeedPoints; ++j) {
-      loss[static_cast<std::size_t>(i * kSpeedPoints + j)] = split_torque(primary, primary_ratio, second, torque[i], speed[j]).loss_W;
-    }
-  }
-  eq.losses = LossMap(std::move(torque), std::move(speed), std::move(loss));
+  eq.losses = LossMap::tabulated(eq.torque_max_Nm, eq.speed_max_radps, [&](double t, double w) {
+    return split_torque(primary, primary_ratio, second, t, w).loss_W;
+  });
   // With the inverters off both units turn: the car's drag is what each of them drags idle.
-  const bool drag_s = second.motor.machine == MachineType::PermanentMagnet && !second.decoupler;
-  std::vector<double> spin(kSpeedPoints);
-  for (int j = 0; j < kSpeedPoints; ++j) {
-    const double w = eq.speed_max_radps * j / (kSpeedPoints - 1);
-    spin[static_cast<std::size_t>(j)] = primary.spin_losses.loss_W(w) + (drag_s ? second.motor.spin_losses.loss_W(w * k) : 0.0);
-  }
-  eq.spin_losses = SpinLossCurve(eq.speed_max_radps, std::move(spin));
+  eq.spin_losses = SpinLossCurve::tabulated(eq.speed_max_radps, [&](double w) {
+    return primary.spin_losses.loss_W(w) + (second.decoupler ? 0.0 : second.motor.spin_losses.loss_W(w * k));
+  });
   return eq;
 }
 

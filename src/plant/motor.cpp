@@ -116,8 +116,19 @@ LossMap LossMap::from_physical(const PhysicalLossCoefficients& c, double torque_
   }); });
 }
 
+LossMap LossMap::tabulated(double torque_max_Nm, double speed_max_radps, const std::function<double(double, double)>& loss_W,
+                           int torque_points, int speed_points) {
+  return tabulate(torque_max_Nm, speed_max_radps, torque_points, speed_points, loss_W);
+}
+
 SpinLossCurve::SpinLossCurve(double speed_max_radps, std::vector<double> loss_W)
     : loss_(std::move(loss_W)), step_inv_(static_cast<double>(loss_.size() - 1) / speed_max_radps) {}
+
+SpinLossCurve SpinLossCurve::tabulated(double speed_max_radps, const std::function<double(double)>& loss_W) {
+  std::vector<double> loss(kSpinPoints);
+  for (int j = 0; j < kSpinPoints; ++j) loss[j] = loss_W(speed_max_radps * j / (kSpinPoints - 1));
+  return SpinLossCurve(speed_max_radps, std::move(loss));
+}
 
 double SpinLossCurve::loss_W(double speed_radps) const noexcept {
   if (loss_.empty()) return 0.0;
@@ -142,33 +153,25 @@ void rebuild_loss_map(MotorParams& p) {
 void build_spin_losses(MotorParams& p) {
   if (p.loss_kind == LossModelKind::DriveUnitPair) return;  // the pair's own sum of what each unit drags
   const bool magnets = p.machine == MachineType::PermanentMagnet;
-  std::vector<double> loss(kSpinPoints);
-  for (int j = 0; j < kSpinPoints; ++j) {
-    const double w = p.speed_max_radps * j / (kSpinPoints - 1);
+  p.spin_losses = SpinLossCurve::tabulated(p.speed_max_radps, [&](double w) {
     const double sigma = w * p.torque_max_Nm / p.power_max_W;  // of the base speed
-    double l = 0.0;
     switch (p.loss_kind) {
       case LossModelKind::LarminieLowry:
-        l = p.loss_model.windage_k_w * w * w * w + (magnets ? p.spin_loss_share * p.loss_model.iron_k_i * w : 0.0);
-        break;
+        return p.loss_model.windage_k_w * w * w * w + (magnets ? p.spin_loss_share * p.loss_model.iron_k_i * w : 0.0);
       case LossModelKind::Normalized:
-        l = p.power_max_W *
-            (p.normalized.windage * sigma * sigma * sigma + (magnets ? p.spin_loss_share * p.normalized.iron * sigma : 0.0));
-        break;
+        return p.power_max_W *
+               (p.normalized.windage * sigma * sigma * sigma + (magnets ? p.spin_loss_share * p.normalized.iron * sigma : 0.0));
       case LossModelKind::Physical:
         // At zero torque a magnet machine's flux is the magnets' own: its iron terms are the
         // open-circuit loss. Nothing separable drags a machine without magnets.
-        l = magnets ? p.power_max_W * p.spin_loss_share * p.physical.open_circuit_share(sigma) : 0.0;
-        break;
-      case LossModelKind::DriveUnitPair:
-        break;
+        return magnets ? p.power_max_W * p.spin_loss_share * p.physical.open_circuit_share(sigma) : 0.0;
       case LossModelKind::MapFile:
-        l = magnets ? p.spin_loss_share * std::max(0.0, p.losses.loss_W(0.0, w) - p.losses.loss_W(0.0, 0.0)) : 0.0;
-        break;
+        return magnets ? p.spin_loss_share * std::max(0.0, p.losses.loss_W(0.0, w) - p.losses.loss_W(0.0, 0.0)) : 0.0;
+      case LossModelKind::DriveUnitPair:
+        break;  // returned above: the pair sums its units' curves
     }
-    loss[j] = l;
-  }
-  p.spin_losses = SpinLossCurve(p.speed_max_radps, std::move(loss));
+    return 0.0;
+  });
 }
 
 double LossMap::loss_W(double torque_Nm, double speed_radps) const noexcept {

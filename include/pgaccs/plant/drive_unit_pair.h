@@ -7,9 +7,10 @@
 /// therefore runs unchanged (one motor, one tabulated map); the split is decided once, when the
 /// equivalent map is built.
 ///
-/// An idle unit (no torque) is not energised: a permanent-magnet unit then drags its spin losses
-/// (when the car's `drag_with_inverter_off = "spin_losses"`), an induction or externally excited
-/// unit, or a unit behind a decoupler, drags nothing. Both units must be single-speed.
+/// An idle unit (no torque) is not energised: it drags its own spin losses, which its machine type
+/// decides (plant/motor.h, build_spin_losses: a magnet unit its iron loss, a unit without magnets at
+/// most its windage), when the car's `drag_with_inverter_off = "spin_losses"`; behind a decoupler
+/// it drags nothing. Both units must be single-speed.
 
 #include <cstdint>
 

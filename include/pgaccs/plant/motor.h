@@ -11,6 +11,7 @@
 /// drags only its bearings and windage.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "pgaccs/units.h"
@@ -99,6 +100,10 @@ class LossMap {
                                           double speed_max_radps, int torque_points = 121,
                                           int speed_points = 101);
   /// The normalised model for a machine of this rating, on the same grid.
+  /// Any loss function loss_W(T, omega), on the same grid (what the models above are tabulated on).
+  [[nodiscard]] static LossMap tabulated(double torque_max_Nm, double speed_max_radps,
+                                         const std::function<double(double, double)>& loss_W,
+                                         int torque_points = 121, int speed_points = 101);
   /// The physical model for a machine of this rating, on the same grid.
   [[nodiscard]] static LossMap from_physical(const PhysicalLossCoefficients& c, double torque_max_Nm,
                                              double speed_max_radps, double power_max_W, int torque_points = 121,
@@ -125,6 +130,8 @@ class SpinLossCurve {
  public:
   SpinLossCurve() = default;
   SpinLossCurve(double speed_max_radps, std::vector<double> loss_W);
+  /// loss_W(omega) on the even grid every spin-loss curve uses (101 points over [0, omega_max]).
+  [[nodiscard]] static SpinLossCurve tabulated(double speed_max_radps, const std::function<double(double)>& loss_W);
   [[nodiscard]] double loss_W(double speed_radps) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return loss_.empty(); }
   [[nodiscard]] const std::vector<double>& table_W() const noexcept { return loss_; }
