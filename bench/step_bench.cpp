@@ -29,14 +29,16 @@ Scenario nedc_scenario() {
   return s;
 }
 
-// Steps a fresh run to its end and returns how many steps it took.
+// Steps a fresh run to its end as a run that keeps no trace does (no trace row) and returns how
+// many steps it took.
 long long step_to_end(Simulator& sim) {
   sim.reset();
   long long steps = 0;
   while (!sim.done()) {
-    benchmark::DoNotOptimize(sim.step());
+    sim.advance();
     ++steps;
   }
+  benchmark::DoNotOptimize(sim.summary());
   return steps;
 }
 
@@ -99,6 +101,20 @@ void BM_CruiseWithLeadPaperController(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_CruiseWithLeadPaperController)->Unit(benchmark::kMillisecond);
+
+// One PnG trip of experiment C's search (scenarios/c_png_trip.toml at the search's dt = 0.02 s,
+// the paper's a_x1, a_x2), one core: the single-car step the batch engine is measured against.
+void BM_PngTripStep(benchmark::State& state) {
+  Scenario trip = load_scenario_file(std::string(PGACCS_SOURCE_DIR) + "/scenarios/c_png_trip.toml").scenario;
+  trip.dt_s = 0.02;
+  Simulator sim(trip);
+  long long steps = 0;
+  for (auto _ : state) steps += step_to_end(sim);
+  state.SetItemsProcessed(steps);
+  state.counters["ns_per_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PngTripStep)->Unit(benchmark::kMillisecond);
 
 // Experiment C's search: IGPSO with the paper's 20 x 20 on the 5 km PnG trip, all cores.
 void BM_IgpsoPaperBudget(benchmark::State& state) {

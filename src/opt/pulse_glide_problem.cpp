@@ -54,12 +54,15 @@ PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_
   double soc_first = 0.0, x_first = 0.0, soc_last = 0.0, x_last = 0.0;
   int pulses = sim.pulse_glide_state().pulses_started;
   while (!sim.done()) {
-    const TraceRow& row = sim.step();
-    if (trace) trace->trace.push_back(row);
+    if (trace) {
+      trace->trace.push_back(sim.step());
+    } else {
+      sim.advance();  // the fitness reads the state, not the row
+    }
     const int now = sim.pulse_glide_state().pulses_started;
     if (now > pulses && now >= 2) {
-      (bottoms++ == 0 ? soc_first : soc_last) = row.soc;
-      (bottoms == 1 ? x_first : x_last) = row.x_m;
+      (bottoms++ == 0 ? soc_first : soc_last) = sim.battery_state().soc;
+      (bottoms == 1 ? x_first : x_last) = sim.body_state().x_m;
     }
     pulses = now;
   }

@@ -33,8 +33,10 @@ void locate(const std::vector<double>& g, bool uniform, double step_inv, double 
   }
   if (uniform) {
     const double u = (x - g.front()) * step_inv;  // no division on the regular grid
-    i = std::min(static_cast<std::size_t>(u), last);
-    f = u - static_cast<double>(i);
+    // u > 0 here: signed conversions are one instruction each way, unsigned ones branchy sequences.
+    const auto k = std::min(static_cast<std::ptrdiff_t>(u), static_cast<std::ptrdiff_t>(last));
+    i = static_cast<std::size_t>(k);
+    f = u - static_cast<double>(k);
     return;
   } else {
     i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
@@ -135,8 +137,9 @@ double SpinLossCurve::loss_W(double speed_radps) const noexcept {
   const double u = std::max(0.0, speed_radps) * step_inv_;
   const std::size_t last = loss_.size() - 1;
   if (u >= static_cast<double>(last)) return loss_.back();
-  const auto i = static_cast<std::size_t>(u);
-  const double f = u - static_cast<double>(i);
+  const auto k = static_cast<std::ptrdiff_t>(u);  // u >= 0: signed conversions are one instruction
+  const auto i = static_cast<std::size_t>(k);
+  const double f = u - static_cast<double>(k);
   return loss_[i] + f * (loss_[i + 1] - loss_[i]);
 }
 

@@ -408,7 +408,12 @@ void Simulator::handle_contact(int truth, double gap_start_m, double v_lead_star
 // inliner's size budget no longer decides which small blocks pay a call (it did, and changed with
 // every feature: +6-10 % instructions from one session to the next). Same results bit for bit
 // (no contraction on baseline x86-64); Google Benchmark figures in README.md, "Speed".
-__attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
+// kRow: fill the trace row. A run that keeps no trace and reads no rows (a fitness evaluation, a
+// sweep point) steps without it: the row is a fifth of the stores of a free-road step.
+// kTraffic: other vehicles on the road. Without (a cycle, a PnG trip) the sensor, the tracker, the
+// supervisor's inputs and the contact checks are compiled out rather than skipped at each step.
+template <bool kRow, bool kTraffic>
+__attribute__((flatten)) void Simulator::advance_impl() noexcept {
   const Scenario& s = scenario_;
   const VehicleParams& veh = s.vehicle;
   const ControllerParams& ctl = s.controller;
@@ -420,7 +425,7 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
 
   // Sensor (what the controller sees) and the truth (what the car can hit).
   // (A free road, as on a cycle or a PnG trip, skips the sensor and the safety layers.)
-  const bool traffic = !s.traffic.empty();
+  constexpr bool traffic = kTraffic;  // == !s.traffic.empty() (step() and advance() choose)
   const int truth = traffic ? nearest_ahead(others_, body_.x_m) : -1;
   const RadarTarget raw = traffic ? radar_.measure(ctl.radar, t_s_, body_.x_m, v0, s.traffic, others_, truth) : RadarTarget{};
   const RadarTarget measured = traffic ? lead_tracker_.update(ctl.radar, raw, radar_.measured_at_ego_x_m(), radar_.age_s(),
@@ -524,7 +529,7 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   e.hydraulic_J += moved.hydraulic_N * moved.distance_m;
 
   // Traffic moves on to the end of the step; contact with the car ahead ends or stops the run.
-  if (traffic) step_traffic(s.traffic, t_s_, dt, body_.x_m, others_);
+  if constexpr (traffic) step_traffic(s.traffic, t_s_, dt, body_.x_m, others_);
   ++totals_.steps;
   // Time as step count x dt while steps are whole, so that it does not drift by round-off.
   t_s_ = dt == s.dt_s ? static_cast<double>(totals_.steps) * s.dt_s : t_s_ + dt;
@@ -534,54 +539,57 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   }
   e.kinetic_end_J = kinetic_J(body, body_.v_mps);
 
-  // Row.
   const double jerk = first_step_ ? 0.0 : (moved.accel_mps2 - last_accel_mps2_) / dt;
   first_step_ = false;
   last_accel_mps2_ = moved.accel_mps2;
-  r.t_s = t_s_;
-  r.x_m = body_.x_m;
-  r.v_mps = body_.v_mps;
-  r.accel_mps2 = moved.accel_mps2;
-  r.jerk_mps3 = jerk;
-  r.v_ref_mps = cmd.ref.v_mps;
-  r.accel_cmd_mps2 = accel_cmd;
-  r.mode = cmd.mode;
-  r.action = act.action;
-  r.png_phase = cmd.png_phase;
-  r.gear = static_cast<std::int8_t>(act.gear);
-  r.motor_torque_Nm = act.torque_Nm;
-  r.motor_speed_radps = w_mean;
-  r.motor_power_W = p_shaft;
-  r.battery_power_W = batt.power_W;
-  r.battery_current_A = batt.current_A;
-  r.ocv_V = batt.ocv_V;
-  r.soc = battery_.soc;
-  r.regen_force_N = -std::min(0.0, act.wheel_N);
-  r.hydraulic_force_N = moved.hydraulic_N;
-  // Held at rest the brakes stay applied (full pressure) although they do no work.
-  r.brake_pressure_MPa = brake_pressure_MPa(veh.brakes, act.action == Action::Hold ? act.hydraulic_N : moved.hydraulic_N,
-                                            body.wheel_radius_m);
   // The lead as the sensor can see it at the end of the step (true values; none beyond range or
   // while hidden).
   const int after = traffic ? nearest_ahead(others_, body_.x_m) : -1;
   const OtherVehicleState* ahead = after >= 0 ? &others_[static_cast<std::size_t>(after)] : nullptr;
-  const bool visible = ahead && ahead->x_m - body_.x_m <= ctl.radar.range_max_m &&
-                       s.traffic[static_cast<std::size_t>(after)].visible_at(t_s_);
-  r.lead_detected = visible;
-  r.lead_x_m = visible ? ahead->x_m : 0.0;
-  r.lead_v_mps = visible ? ahead->v_mps : 0.0;
-  r.gap_m = visible ? ahead->x_m - body_.x_m : 0.0;
-  r.desired_gap_m = visible ? steady_following_gap_m(ctl.car_following, ctl.acc, ctl.set_speed_mps, ahead->v_mps) : 0.0;
-  r.needed_decel_mps2 = std::isfinite(sup.needed_decel_mps2) ? sup.needed_decel_mps2 : 1e9;
-  r.accel_min_mps2 = sup.overriding ? -1e9 : cmd.limits.accel_min_mps2;  // the driver and the AEB have no ACC limit
-  r.accel_max_mps2 = cmd.limits.accel_max_mps2;
-  r.warning = supervisor_.warning || supervisor_.aeb != AebStage::Off;
-  r.driver_state = static_cast<std::int8_t>(supervisor_.driver);
-  r.aeb_stage = static_cast<std::int8_t>(supervisor_.aeb);
-  r.accel_saturated = cmd.saturated;
-  r.torque_limited = act.torque_limited;
-  r.battery_limited = act.battery_limited || batt.power_limited;
-  r.hydraulic_saturated = act.hydraulic_saturated;
+  const bool warning = supervisor_.warning || supervisor_.aeb != AebStage::Off;
+  const bool battery_limited = act.battery_limited || batt.power_limited;
+  if constexpr (kRow) {
+    r.t_s = t_s_;
+    r.x_m = body_.x_m;
+    r.v_mps = body_.v_mps;
+    r.accel_mps2 = moved.accel_mps2;
+    r.jerk_mps3 = jerk;
+    r.v_ref_mps = cmd.ref.v_mps;
+    r.accel_cmd_mps2 = accel_cmd;
+    r.mode = cmd.mode;
+    r.action = act.action;
+    r.png_phase = cmd.png_phase;
+    r.gear = static_cast<std::int8_t>(act.gear);
+    r.motor_torque_Nm = act.torque_Nm;
+    r.motor_speed_radps = w_mean;
+    r.motor_power_W = p_shaft;
+    r.battery_power_W = batt.power_W;
+    r.battery_current_A = batt.current_A;
+    r.ocv_V = batt.ocv_V;
+    r.soc = battery_.soc;
+    r.regen_force_N = -std::min(0.0, act.wheel_N);
+    r.hydraulic_force_N = moved.hydraulic_N;
+    // Held at rest the brakes stay applied (full pressure) although they do no work.
+    r.brake_pressure_MPa = brake_pressure_MPa(veh.brakes, act.action == Action::Hold ? act.hydraulic_N : moved.hydraulic_N,
+                                              body.wheel_radius_m);
+    const bool visible = ahead && ahead->x_m - body_.x_m <= ctl.radar.range_max_m &&
+                         s.traffic[static_cast<std::size_t>(after)].visible_at(t_s_);
+    r.lead_detected = visible;
+    r.lead_x_m = visible ? ahead->x_m : 0.0;
+    r.lead_v_mps = visible ? ahead->v_mps : 0.0;
+    r.gap_m = visible ? ahead->x_m - body_.x_m : 0.0;
+    r.desired_gap_m = visible ? steady_following_gap_m(ctl.car_following, ctl.acc, ctl.set_speed_mps, ahead->v_mps) : 0.0;
+    r.needed_decel_mps2 = std::isfinite(sup.needed_decel_mps2) ? sup.needed_decel_mps2 : 1e9;
+    r.accel_min_mps2 = sup.overriding ? -1e9 : cmd.limits.accel_min_mps2;  // the driver and the AEB have no ACC limit
+    r.accel_max_mps2 = cmd.limits.accel_max_mps2;
+    r.warning = warning;
+    r.driver_state = static_cast<std::int8_t>(supervisor_.driver);
+    r.aeb_stage = static_cast<std::int8_t>(supervisor_.aeb);
+    r.accel_saturated = cmd.saturated;
+    r.torque_limited = act.torque_limited;
+    r.battery_limited = battery_limited;
+    r.hydraulic_saturated = act.hydraulic_saturated;
+  }
 
   // Statistics.
   Summary& t = totals_;
@@ -599,7 +607,7 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
   t.max_abs_jerk_mps3 = std::max(t.max_abs_jerk_mps3, std::abs(jerk));
   t.peak_decel_mps2 = std::max(t.peak_decel_mps2, -moved.accel_mps2);
   if (std::isfinite(sup.needed_decel_mps2)) t.peak_needed_decel_mps2 = std::max(t.peak_needed_decel_mps2, sup.needed_decel_mps2);
-  if (r.warning && std::isnan(t.first_warning_time_s)) t.first_warning_time_s = t_s_ - dt;
+  if (warning && std::isnan(t.first_warning_time_s)) t.first_warning_time_s = t_s_ - dt;
   t.takeover_requests = supervisor_.takeover_requests;
   t.aeb_activations = supervisor_.aeb_activations;
   if (ahead && !t.collision) {
@@ -630,15 +638,31 @@ __attribute__((flatten)) const TraceRow& Simulator::step() noexcept {
     case Action::Slide: t.time_slide_s += dt; break;
     case Action::Hold: t.time_hold_s += dt; break;
   }
-  if (cmd.mode == ActiveMode::PulseAndGlide && r.png_phase == 1) {
+  if (cmd.mode == ActiveMode::PulseAndGlide && cmd.png_phase == 1) {
     if (act.action == Action::Drive) t.glide_drive_s += dt;
     if (act.action == Action::Slide) t.glide_slide_s += dt;
     if (act.action == Action::Brake) t.glide_brake_s += dt;
   }
-  t.battery_limited_steps += r.battery_limited;
+  t.battery_limited_steps += battery_limited;
   t.torque_limited_steps += act.torque_limited;
   t.hydraulic_saturated_steps += act.hydraulic_saturated;
-  return r;
+}
+
+const TraceRow& Simulator::step() noexcept {
+  if (scenario_.traffic.empty()) {
+    advance_impl<true, false>();
+  } else {
+    advance_impl<true, true>();
+  }
+  return row_;
+}
+
+void Simulator::advance() noexcept {
+  if (scenario_.traffic.empty()) {
+    advance_impl<false, false>();
+  } else {
+    advance_impl<false, true>();
+  }
 }
 
 Summary Simulator::summary() const noexcept {
@@ -677,11 +701,16 @@ RunResult Simulator::run(const RunOptions& options) {
   }
   const long long progress_stride = 1 << 16;
   long long k = 0;
+  const bool rows = options.record_trace || options.on_step;
   while (!done()) {
-    const TraceRow& row = step();
     ++k;
-    if (options.on_step) options.on_step(row);
-    if (options.record_trace && (k % every == 0 || done())) result.trace.push_back(row);
+    if (!rows) {
+      advance();
+    } else {
+      const TraceRow& row = step();
+      if (options.on_step) options.on_step(row);
+      if (options.record_trace && (k % every == 0 || done())) result.trace.push_back(row);
+    }
     if (options.progress && k % progress_stride == 0) {
       const double total = static_cast<double>(expected_steps());
       options.progress(std::min(1.0, static_cast<double>(k) / total));

@@ -40,3 +40,22 @@ TEST(StepLoop, AllocatesNothing) {
   EXPECT_EQ(g_allocations.load() - before, 0) << "over " << steps << " steps";
   EXPECT_GT(steps, 100000);
 }
+
+// The row-less step (runs without a trace), on a free road and behind traffic.
+TEST(StepLoop, RowLessStepAllocatesNothing) {
+  for (const bool traffic : {false, true}) {
+    Scenario s;
+    s.cycle = nedc();
+    s.controller.set_speed_mps = 200.0 / 3.6;
+    if (traffic) {
+      OtherVehicle lead;
+      lead.entry_gap_m = 50.0;
+      lead.speed = SpeedProfile({0.0, 100.0}, {5.0, 10.0});
+      s.traffic.push_back(lead);
+    }
+    Simulator sim(s);
+    const long before = g_allocations.load();
+    while (!sim.done()) sim.advance();
+    EXPECT_EQ(g_allocations.load() - before, 0) << (traffic ? "with traffic" : "free road");
+  }
+}

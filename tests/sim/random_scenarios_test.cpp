@@ -17,6 +17,7 @@
 
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/experiments/maneuvers.h"
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/scenario/drive_cycle.h"
 #include "pgaccs/sim/simulator.h"
@@ -137,6 +138,14 @@ void expect_every_step_holds(const Scenario& s, const std::string& what) {
   ASSERT_LT(std::abs(sum.energy_balance_residual()), 1e-6) << what;  // round-off over long runs
 }
 
+// The row-less step (a run without a trace) gives the full step's summary, bit for bit.
+void expect_row_less_step_agrees(const Scenario& s, const std::string& what) {
+  Simulator with_row(s), without_row(s);
+  while (!with_row.done()) (void)with_row.step();
+  while (!without_row.done()) without_row.advance();
+  ASSERT_EQ(summary_json(with_row.summary()).dump(), summary_json(without_row.summary()).dump()) << what;
+}
+
 // PGACCS_RANDOM_TRACE=<index>: prints that scenario's traffic, threat and bare-ACC trace (1 Hz).
 void print_scenario(const Scenario& s) {
   const KinematicThreat k = classify_threat(s);
@@ -169,6 +178,7 @@ TEST(RandomScenarios, EveryStepHoldsAndNoContactInsideTheAuthority) {
     const std::string what = s.name + " (" + s.vehicle.name + ", dt " + std::to_string(s.dt_s) + " s)";
     if (const char* t = std::getenv("PGACCS_RANDOM_TRACE"); t && std::atoi(t) == i) print_scenario(s);
     expect_every_step_holds(s, what);
+    if (i % 10 == 0) expect_row_less_step_agrees(s, what);  // a sample: it doubles a run's cost
     if (HasFatalFailure()) return;
     // The safety claim is for a controller sampled as production ACCs are (20 Hz or faster); the
     // physics above holds at any step.

@@ -50,6 +50,9 @@ class Simulator {
   /// Advances one time step (shortened at the end so the run stops exactly at its stop condition)
   /// and returns what happened in it.
   const TraceRow& step() noexcept;
+  /// The same step without filling the trace row (for runs that read only the summary and the
+  /// state): the same physics and the same summary, bit for bit.
+  void advance() noexcept;
   /// Runs from the current state to the stop condition.
   RunResult run(const RunOptions& options = {});
 
@@ -60,6 +63,7 @@ class Simulator {
   /// The other vehicles now (true positions).
   [[nodiscard]] const std::vector<OtherVehicleState>& traffic_states() const noexcept { return others_; }
   [[nodiscard]] const VehicleBodyState& body_state() const noexcept { return body_; }
+  [[nodiscard]] const BatteryState& battery_state() const noexcept { return battery_; }
   /// Steps the run needs at most (for reserving the trace), at most the step limit.
   [[nodiscard]] long long expected_steps() const noexcept;
 
@@ -83,6 +87,8 @@ class Simulator {
     bool torque_limited = false, battery_limited = false, hydraulic_saturated = false;
   };
 
+  template <bool kRow, bool kTraffic>
+  void advance_impl() noexcept;
   [[nodiscard]] double step_length() const noexcept;
   [[nodiscard]] Command command_engaged(const RadarTarget& lead, double set_speed_mps, const SpeedSample& cycle_ref,
                                         const AuthorityLimits& authority, double v0, double a_slide, double dt) noexcept;
