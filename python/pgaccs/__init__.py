@@ -332,6 +332,12 @@ def read_trace(path: str) -> Dict[str, np.ndarray]:
     with open(path) as f:
         header = f.readline().strip().split(",")
     text_columns = {"mode", "action"}
-    data = np.genfromtxt(path, delimiter=",", skip_header=1, dtype=None, encoding="utf-8", names=header)
-    return {name: (np.asarray(data[name], dtype=str) if name in text_columns else np.asarray(data[name], dtype=float))
-            for name in header}
+    # numpy's C reader (loadtxt), numbers and text apart: genfromtxt took two thirds of the report.
+    numeric = [k for k, name in enumerate(header) if name not in text_columns]
+    text = [k for k, name in enumerate(header) if name in text_columns]
+    numbers = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, dtype=float, ndmin=2, encoding="utf-8")
+    words = np.loadtxt(path, delimiter=",", skiprows=1, usecols=text, dtype=str, ndmin=2, encoding="utf-8") if text else None
+    out = {header[k]: numbers[:, i] for i, k in enumerate(numeric)}
+    for i, k in enumerate(text):
+        out[header[k]] = words[:, i]
+    return {name: out[name] for name in header}
