@@ -325,7 +325,14 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
   checked.dry_run = true;
   (void)run_validation(reference, checked);  // every vehicle file valid before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
-  const ValidationResult r = run_validation(reference, o);
+  ValidationOptions run = o;
+  Progress progress(c.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  run.progress = [&](std::size_t done, std::size_t all) {
+    progress.update(fmt::format("validate: {} of {} runs {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
+  };
+  const ValidationResult r = run_validation(reference, run);
+  progress.done();
   nlohmann::json j = validation_json(r);
   j["provenance"] = provenance_json(record.files(), cmdline);
   write_file_atomically(out_file(c.out_dir, "validation.csv"), validation_csv(r));
@@ -542,16 +549,19 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
   const auto t0 = std::chrono::steady_clock::now();
   auto stage_t0 = t0;
   Progress within(c.quiet);  // counts inside a long stage: in place on a terminal, every 5 s in a log
+  const int stages = kReproduceStages + (no_report ? 0 : 1);
+  int stage = 0;
   o.progress = [&](const std::string& what) {
     within.done();
+    ++stage;
     if (!c.quiet) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      fmt::print(stderr, "[{:5.1f} s] {}\n", s, what);  // progress on stderr, as every command's
+      fmt::print(stderr, "[{:5.1f} s] {:2}/{} {}\n", s, stage, stages, what);  // progress on stderr, as every command's
     }
     stage_t0 = std::chrono::steady_clock::now();
   };
   o.count = [&](std::size_t done, std::size_t all) {
-    if (done > 0) within.update(fmt::format("          {} of {} optimisations {}", done, all, elapsed_and_eta(stage_t0, done, all)), done == all);
+    if (done > 0) within.update(fmt::format("          {} of {} done {}", done, all, elapsed_and_eta(stage_t0, done, all)), done == all);
   };
   (void)reproduce_paper(o);
   if (!no_report) {

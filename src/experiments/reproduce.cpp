@@ -144,6 +144,7 @@ void settle_on_best_optimum(const Context& c, nlohmann::json& block, nlohmann::j
 nlohmann::json run_validation_section(const Context& c) {
   ValidationOptions vo;
   vo.vehicles_dir = c.data("vehicles");
+  vo.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all); };
   const ValidationResult r =
       run_validation(load_validation_reference(c.data("data/validation/epa_2022_unadjusted.csv")), vo);
   write_file_atomically(c.out("validation/validation.csv"), validation_csv(r));

@@ -122,7 +122,7 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     row.accessory_Wh_per_mi = wh_per_mi(s.energy.accessory_J, s.distance_m);
     row.cycle_tolerance_violation_s = s.cycle_tolerance_violation_s;
     row.within_bound = std::abs(row.error_percent) <= o.max_error_percent && s.cycle_tolerance_violation_s == 0.0;
-  });
+  }, o.progress);
   double sum = 0.0, sum_abs = 0.0;
   for (const ValidationRow& r : result.rows) {
     sum += r.error_percent;

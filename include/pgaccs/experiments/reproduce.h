@@ -17,10 +17,14 @@ struct ReproduceOptions {
   /// Same pipeline on coarser numbers (search at dt = 0.05 s, grid steps doubled, a 2 x 2
   /// sensitivity): for smoke tests, not for reading.
   bool quick = false;
-  std::function<void(const std::string&)> progress;  ///< a stage begins
-  /// Within the long stages (baselines, sensitivity, real cars): optimisations done of all.
+  std::function<void(const std::string&)> progress;  ///< a stage begins (kReproduceStages of them)
+  /// Within the long stages (baselines, sensitivity, validation, real cars): optimisations (runs
+  /// for validation) done of all.
   std::function<void(std::size_t done, std::size_t all)> count;
 };
+
+/// The stages reproduce_paper announces through ReproduceOptions::progress (A1 to the strings of cars).
+inline constexpr int kReproduceStages = 12;
 
 /// Runs everything, writes the traces under out_dir and returns (and writes) summary.json.
 /// Deterministic: two runs give identical summary.json.

@@ -6,6 +6,7 @@
 /// public data or a physical model, never from the result it is compared with (docs/validation.md).
 
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct ValidationOptions {
   double max_mean_abs_error_percent = 3.0;
   int threads = 0;                     ///< 0: all cores; results do not depend on it
   bool dry_run = false;                ///< load and check every input, run nothing
+  /// Called as runs finish with the runs done and all of them (one per vehicle and cycle); null for none.
+  std::function<void(std::size_t done, std::size_t all)> progress;
 };
 
 struct ValidationRow {
