@@ -42,14 +42,17 @@ long long step_to_end(Simulator& sim) {
   return steps;
 }
 
-void BM_NedcTraceOff(benchmark::State& state) {
-  Simulator sim(nedc_scenario());
+// Whole runs of `s` to their end, timed, with the cost per step as a counter.
+void time_whole_runs(benchmark::State& state, const Scenario& s) {
+  Simulator sim(s);
   long long steps = 0;
   for (auto _ : state) steps += step_to_end(sim);
   state.SetItemsProcessed(steps);
   state.counters["ns_per_step"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+
+void BM_NedcTraceOff(benchmark::State& state) { time_whole_runs(state, nedc_scenario()); }
 BENCHMARK(BM_NedcTraceOff)->Unit(benchmark::kMillisecond);
 
 void BM_NedcTraceOn(benchmark::State& state) {
@@ -86,33 +89,22 @@ Scenario cruise_with_lead(bool paper_controller) {
 }
 
 void BM_CruiseWithLead(benchmark::State& state) {
-  Simulator sim(cruise_with_lead(false));
-  long long steps = 0;
-  for (auto _ : state) steps += step_to_end(sim);
-  state.SetItemsProcessed(steps);
+  time_whole_runs(state, cruise_with_lead(false));
 }
 BENCHMARK(BM_CruiseWithLead)->Unit(benchmark::kMillisecond);
 
 // The same with the first version's controller: what the rest of the step costs now.
 void BM_CruiseWithLeadPaperController(benchmark::State& state) {
-  Simulator sim(cruise_with_lead(true));
-  long long steps = 0;
-  for (auto _ : state) steps += step_to_end(sim);
-  state.SetItemsProcessed(steps);
+  time_whole_runs(state, cruise_with_lead(true));
 }
 BENCHMARK(BM_CruiseWithLeadPaperController)->Unit(benchmark::kMillisecond);
 
 // One PnG trip of experiment C's search (scenarios/c_png_trip.toml at the search's dt = 0.02 s,
-// the paper's a_x1, a_x2), one core: the single-car step the batch engine is measured against.
+// the paper's a_x1, a_x2), one core: the single-car step of the trips that most commands run.
 void BM_PngTripStep(benchmark::State& state) {
   Scenario trip = load_scenario_file(std::string(PGACCS_SOURCE_DIR) + "/scenarios/c_png_trip.toml").scenario;
   trip.dt_s = 0.02;
-  Simulator sim(trip);
-  long long steps = 0;
-  for (auto _ : state) steps += step_to_end(sim);
-  state.SetItemsProcessed(steps);
-  state.counters["ns_per_step"] =
-      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  time_whole_runs(state, trip);
 }
 BENCHMARK(BM_PngTripStep)->Unit(benchmark::kMillisecond);
 

@@ -22,15 +22,22 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace pgaccs;
 
-TEST(StepLoop, AllocatesNothing) {
+// The NEDC, behind a lead that enters at 50 m (or on a free road).
+Scenario nedc_run(bool with_lead) {
   Scenario s;
   s.cycle = nedc();
   s.controller.set_speed_mps = 200.0 / 3.6;
-  OtherVehicle lead;
-  lead.entry_gap_m = 50.0;
-  lead.speed = SpeedProfile({0.0, 100.0}, {5.0, 10.0});
-  s.traffic.push_back(lead);
-  Simulator sim(s);
+  if (with_lead) {
+    OtherVehicle lead;
+    lead.entry_gap_m = 50.0;
+    lead.speed = SpeedProfile({0.0, 100.0}, {5.0, 10.0});
+    s.traffic.push_back(lead);
+  }
+  return s;
+}
+
+TEST(StepLoop, AllocatesNothing) {
+  Simulator sim(nedc_run(true));
   const long before = g_allocations.load();
   long steps = 0;
   while (!sim.done()) {
@@ -44,16 +51,7 @@ TEST(StepLoop, AllocatesNothing) {
 // The row-less step (runs without a trace), on a free road and behind traffic.
 TEST(StepLoop, RowLessStepAllocatesNothing) {
   for (const bool traffic : {false, true}) {
-    Scenario s;
-    s.cycle = nedc();
-    s.controller.set_speed_mps = 200.0 / 3.6;
-    if (traffic) {
-      OtherVehicle lead;
-      lead.entry_gap_m = 50.0;
-      lead.speed = SpeedProfile({0.0, 100.0}, {5.0, 10.0});
-      s.traffic.push_back(lead);
-    }
-    Simulator sim(s);
+    Simulator sim(nedc_run(traffic));
     const long before = g_allocations.load();
     while (!sim.done()) sim.advance();
     EXPECT_EQ(g_allocations.load() - before, 0) << (traffic ? "with traffic" : "free road");
