@@ -409,7 +409,7 @@ void Simulator::handle_contact(int truth, double gap_start_m, double v_lead_star
 // every feature: +6-10 % instructions from one session to the next). Same results bit for bit
 // (no contraction on baseline x86-64); Google Benchmark figures in README.md, "Speed".
 // kRow: fill the trace row. A run that keeps no trace and reads no rows (a fitness evaluation, a
-// sweep point) steps without it: the row is a fifth of the stores of a free-road step.
+// sweep point) steps without it: filling the row is a tenth of a free-road step (callgrind).
 // kTraffic: other vehicles on the road. Without (a cycle, a PnG trip) the sensor, the tracker, the
 // supervisor's inputs and the contact checks are compiled out rather than skipped at each step.
 template <bool kRow, bool kTraffic>
