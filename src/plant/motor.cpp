@@ -17,22 +17,25 @@ bool evenly_spaced(const std::vector<double>& g) {
   return true;
 }
 
-// Cell index i and fraction f of x on the grid, clamped to the grid.
-void locate(const std::vector<double>& g, bool uniform, double step_inv, double x, std::size_t& i,
-            double& f) noexcept {
-  const std::size_t last = g.size() - 2;
-  if (x <= g.front()) {
+}  // namespace
+
+// Cell index i and fraction f of x on the grid g (whose ends, spacing and last cell are a), clamped
+// to the grid.
+void LossMap::locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i,
+                     double& f) noexcept {
+  const std::size_t last = a.last_cell;
+  if (x <= a.front) {
     i = 0;
     f = 0.0;
     return;
   }
-  if (x >= g.back()) {
+  if (x >= a.back) {
     i = last;
     f = 1.0;
     return;
   }
   if (uniform) {
-    const double u = (x - g.front()) * step_inv;  // no division on the regular grid
+    const double u = (x - a.front) * a.step_inv;  // no division on the regular grid
     // u > 0 here: signed conversions are one instruction each way, unsigned ones branchy sequences.
     const auto k = std::min(static_cast<std::ptrdiff_t>(u), static_cast<std::ptrdiff_t>(last));
     i = static_cast<std::size_t>(k);
@@ -45,14 +48,15 @@ void locate(const std::vector<double>& g, bool uniform, double step_inv, double 
   f = (x - g[i]) / (g[i + 1] - g[i]);
 }
 
-}  // namespace
-
 LossMap::LossMap(std::vector<double> torque_Nm, std::vector<double> speed_radps,
                  std::vector<double> loss_W)
     : torque_(std::move(torque_Nm)), speed_(std::move(speed_radps)), loss_(std::move(loss_W)) {
   uniform_ = evenly_spaced(torque_) && evenly_spaced(speed_);
-  torque_step_inv_ = static_cast<double>(torque_.size() - 1) / (torque_.back() - torque_.front());
-  speed_step_inv_ = static_cast<double>(speed_.size() - 1) / (speed_.back() - speed_.front());
+  auto axis = [](const std::vector<double>& g) {
+    return Axis{g.front(), g.back(), static_cast<double>(g.size() - 1) / (g.back() - g.front()), g.size() - 2};
+  };
+  torque_axis_ = axis(torque_);
+  speed_axis_ = axis(speed_);
 }
 
 namespace {
@@ -180,8 +184,8 @@ void build_spin_losses(MotorParams& p) {
 double LossMap::loss_W(double torque_Nm, double speed_radps) const noexcept {
   std::size_t i = 0, j = 0;
   double ft = 0.0, fw = 0.0;
-  locate(torque_, uniform_, torque_step_inv_, torque_Nm, i, ft);
-  locate(speed_, uniform_, speed_step_inv_, speed_radps, j, fw);
+  locate(torque_, torque_axis_, uniform_, torque_Nm, i, ft);
+  locate(speed_, speed_axis_, uniform_, speed_radps, j, fw);
   const std::size_t n = speed_.size();
   const double* row0 = &loss_[i * n + j];
   const double* row1 = row0 + n;

@@ -120,9 +120,16 @@ class LossMap {
   [[nodiscard]] bool empty() const noexcept { return loss_.empty(); }
 
  private:
+  // An axis's ends, inverse spacing and last cell, held apart from its vector so that a look-up
+  // in the step reads them directly.
+  struct Axis {
+    double front = 0.0, back = 0.0, step_inv = 0.0;
+    std::size_t last_cell = 0;
+  };
+  static void locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i, double& f) noexcept;
   std::vector<double> torque_, speed_, loss_;
   bool uniform_ = false;  // both grids evenly spaced: O(1) cell lookup
-  double torque_step_inv_ = 0.0, speed_step_inv_ = 0.0;
+  Axis torque_axis_, speed_axis_;
 };
 
 /// Spin losses with the inverter off, W, over an even speed grid [0, omega_max] (O(1) lookup).
