@@ -38,6 +38,7 @@
 namespace fs = std::filesystem;
 using namespace pgaccs;
 using pgaccs::cli::Progress;
+using pgaccs::cli::counter;
 using pgaccs::cli::elapsed_and_eta;
 using pgaccs::cli::run_python_module;
 
@@ -256,10 +257,7 @@ int random_maneuvers(const RandomManeuverOptions& given, const Common& c, const 
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   Progress progress(c.quiet);
   RandomManeuverOptions o = given;
-  const auto t0 = std::chrono::steady_clock::now();
-  o.progress = [&](std::uint64_t done, std::uint64_t all) {
-    progress.update(fmt::format("random maneuvers: {} of {} {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
-  };
+  o.progress = counter(progress, "random maneuvers", "");
   const std::vector<RandomManeuverResult> results = run_random_maneuvers(o);
   progress.done();
   int failed = 0;
@@ -327,10 +325,7 @@ int validate(const std::string& reference_path, const ValidationOptions& o, cons
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   ValidationOptions run = o;
   Progress progress(c.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  run.progress = [&](std::size_t done, std::size_t all) {
-    progress.update(fmt::format("validate: {} of {} runs {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
-  };
+  run.progress = counter(progress, "validate", "runs");
   const ValidationResult r = run_validation(reference, run);
   progress.done();
   nlohmann::json j = validation_json(r);
@@ -386,10 +381,7 @@ int timestep(std::vector<std::string> files, const TimestepStudyOptions& options
   check_timestep_study(scenarios, o);  // every point valid before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   Progress progress(c.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  o.progress = [&](std::size_t done, std::size_t all) {
-    progress.update(fmt::format("timestep: {} of {} runs {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
-  };
+  o.progress = counter(progress, "timestep", "runs");
   const std::vector<TimestepRow> rows = run_timestep_study(scenarios, o);
   progress.done();
   nlohmann::json j;
@@ -428,10 +420,7 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   po.keep_traces = !t.no_trace;
   po.trace_every = t.trace_every;
   Progress progress(c.quiet || followers.size() < 50);
-  const auto t0 = std::chrono::steady_clock::now();
-  po.progress = [&](std::size_t done, std::size_t all) {
-    progress.update(fmt::format("platoon: {} of {} cars {}", done, all, elapsed_and_eta(t0, done, all)), done == all);
-  };
+  po.progress = counter(progress, "platoon", "cars");
   const PlatoonResult r = run_platoon(first.scenario, followers, po);
   progress.done();
   nlohmann::json cars = nlohmann::json::array();

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <utility>
 
 namespace pgaccs::cli {
 
@@ -35,6 +36,14 @@ std::string elapsed_and_eta(std::chrono::steady_clock::time_point start, std::si
   if (done == 0) return fmt::format("({:.0f} s)", s);
   return fmt::format("({:.0f} s, about {:.0f} s to go)", s,
                      s / static_cast<double>(done) * static_cast<double>(all > done ? all - done : 0));
+}
+
+std::function<void(std::size_t, std::size_t)> counter(Progress& p, std::string what, std::string unit) {
+  const auto start = std::chrono::steady_clock::now();
+  return [&p, what = std::move(what), unit = std::move(unit), start](std::size_t done, std::size_t all) {
+    p.update(fmt::format("{}: {} of {}{}{} {}", what, done, all, unit.empty() ? "" : " ", unit, elapsed_and_eta(start, done, all)),
+             done == all);
+  };
 }
 
 }  // namespace pgaccs::cli

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <string>
 
 namespace pgaccs::cli {
@@ -30,5 +31,10 @@ class Progress {
 /// `all` count the work of this run (what an interrupted run left is not in either).
 [[nodiscard]] std::string elapsed_and_eta(std::chrono::steady_clock::time_point start, std::size_t done,
                                           std::size_t all);
+
+/// A (done, all) callback for long work: reports "<what>: <done> of <all> <unit> (time so far, to
+/// go)" through `p`, the pace counted from the call; the last count is always shown.
+[[nodiscard]] std::function<void(std::size_t done, std::size_t all)> counter(Progress& p, std::string what,
+                                                                            std::string unit);
 
 }  // namespace pgaccs::cli
