@@ -9,8 +9,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/sim/simulator.h"
 
@@ -58,6 +60,18 @@ inline std::string slurp(const std::string& path) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+/// A summary as JSON text: doubles are printed to round trip, so equal text is equal bits.
+inline std::string summary_text(const Summary& s) { return summary_json(s).dump(); }
+
+/// The scenario run to its end by the full step (with its trace row) and by the row-less step:
+/// the two summaries as text, which must be equal.
+inline std::pair<std::string, std::string> summaries_with_and_without_row(const Scenario& s) {
+  Simulator with_row(s), without_row(s);
+  while (!with_row.done()) (void)with_row.step();
+  while (!without_row.done()) without_row.advance();
+  return {summary_text(with_row.summary()), summary_text(without_row.summary())};
 }
 
 inline Scenario shipped(const std::string& name) {

@@ -17,7 +17,6 @@
 
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/experiments/maneuvers.h"
-#include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/scenario/drive_cycle.h"
 #include "pgaccs/sim/simulator.h"
@@ -140,10 +139,8 @@ void expect_every_step_holds(const Scenario& s, const std::string& what) {
 
 // The row-less step (a run without a trace) gives the full step's summary, bit for bit.
 void expect_row_less_step_agrees(const Scenario& s, const std::string& what) {
-  Simulator with_row(s), without_row(s);
-  while (!with_row.done()) (void)with_row.step();
-  while (!without_row.done()) without_row.advance();
-  ASSERT_EQ(summary_json(with_row.summary()).dump(), summary_json(without_row.summary()).dump()) << what;
+  const auto [with_row, without_row] = test::summaries_with_and_without_row(s);
+  ASSERT_EQ(with_row, without_row) << what;
 }
 
 // PGACCS_RANDOM_TRACE=<index>: prints that scenario's traffic, threat and bare-ACC trace (1 Hz).

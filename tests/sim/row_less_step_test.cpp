@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include "pgaccs/experiments/maneuvers.h"
-#include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/sim/simulator.h"
 #include "test_util.h"
@@ -17,16 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The summary as JSON: doubles printed to round trip, so equal text is equal bits.
-std::string summary_text(const Summary& s) { return summary_json(s).dump(); }
-
 void expect_same_summary(const Scenario& s, const std::string& what) {
-  Simulator with_row(s), without_row(s);
-  while (!with_row.done()) (void)with_row.step();
-  while (!without_row.done()) without_row.advance();
-  EXPECT_EQ(summary_text(with_row.summary()), summary_text(without_row.summary())) << what;
+  const auto [with_row, without_row] = test::summaries_with_and_without_row(s);
+  EXPECT_EQ(with_row, without_row) << what;
   // And run() without a trace (which takes the row-less step) agrees with both.
-  EXPECT_EQ(summary_text(with_row.summary()), summary_text(simulate(s, RunOptions::summary_only()).summary)) << what;
+  EXPECT_EQ(with_row, test::summary_text(simulate(s, RunOptions::summary_only()).summary)) << what;
 }
 
 TEST(RowLessStep, SameSummaryOnEveryShippedScenario) {
