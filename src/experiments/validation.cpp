@@ -123,16 +123,7 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     row.cycle_tolerance_violation_s = s.cycle_tolerance_violation_s;
     row.within_bound = std::abs(row.error_percent) <= o.max_error_percent && s.cycle_tolerance_violation_s == 0.0;
   }, o.progress);
-  double sum = 0.0, sum_abs = 0.0;
-  for (const ValidationRow& r : result.rows) {
-    sum += r.error_percent;
-    sum_abs += std::abs(r.error_percent);
-    result.max_abs_error_percent = std::max(result.max_abs_error_percent, std::abs(r.error_percent));
-  }
-  if (!result.rows.empty()) {
-    result.mean_error_percent = sum / static_cast<double>(result.rows.size());
-    result.mean_abs_error_percent = sum_abs / static_cast<double>(result.rows.size());
-  }
+  // The whole set, each cycle and each group: the same statistics over their own rows.
   auto add = [](std::vector<SubsetError>& subsets, const std::string& name, double error_percent) {
     auto it = std::find_if(subsets.begin(), subsets.end(), [&](const SubsetError& b) { return b.name == name; });
     if (it == subsets.end()) it = subsets.insert(it, SubsetError{name});
@@ -141,15 +132,22 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
     it->mean_abs_error_percent += std::abs(error_percent);
     it->max_abs_error_percent = std::max(it->max_abs_error_percent, std::abs(error_percent));
   };
+  std::vector<SubsetError> all;
   for (const ValidationRow& r : result.rows) {
+    add(all, "all", r.error_percent);
     add(result.by_cycle, r.cycle, r.error_percent);
     for (const std::string& g : r.groups) add(result.by_group, g, r.error_percent);
   }
-  for (std::vector<SubsetError>* subsets : {&result.by_cycle, &result.by_group}) {
+  for (std::vector<SubsetError>* subsets : {&all, &result.by_cycle, &result.by_group}) {
     for (SubsetError& b : *subsets) {
       b.mean_error_percent /= b.points;
       b.mean_abs_error_percent /= b.points;
     }
+  }
+  if (!all.empty()) {
+    result.mean_error_percent = all.front().mean_error_percent;
+    result.mean_abs_error_percent = all.front().mean_abs_error_percent;
+    result.max_abs_error_percent = all.front().max_abs_error_percent;
   }
   return result;
 }
