@@ -221,9 +221,9 @@ int baselines(const std::string& config_path, const Common& c, int seeds, const 
   Progress progress(c.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const BaselineStudy s = run_baseline_study(cfg, seeds, [&](std::size_t done, std::size_t all) {
-    // The grid runs first (done = 0); the time to go counts runs, the grid's time with them.
-    progress.update(done == 0 ? fmt::format("{}: the grid, then {} optimiser runs", cfg.name, all)
-                              : fmt::format("{}: {} of {} runs {}", cfg.name, done, all, elapsed_and_eta(t0, done, all)),
+    // Counted in trips, the grid's with the runs', so that the time to go holds from the first line.
+    progress.update(done == 0 ? fmt::format("{}: {} trips, the grid's first", cfg.name, all)
+                              : fmt::format("{}: {} of {} trips {}", cfg.name, done, all, elapsed_and_eta(t0, done, all)),
                     done == all);
   });
   progress.done();

@@ -126,8 +126,14 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
     if (seed > s.pagmo_seeds) continue;
     for (const auto& a : pagmo_algorithms()) jobs.emplace_back(a, static_cast<std::uint64_t>(seed));
   }
-  if (progress) progress(0, jobs.size());
+  // Progress in trips, the unit of work: a run costs its budget and the grid its points, which
+  // outnumber a run's trips several times (counted in runs, the grid's time made the first
+  // estimate of the time to go ten times too long).
+  const auto budget = static_cast<std::size_t>(s.budget);
+  if (progress) progress(0, planned_grid_evaluations(c.problem.box, c.grid_coarse_step, c.grid_fine_step) + jobs.size() * budget);
   s.grid = grid_search(f, c.problem.box, c.grid_coarse_step, c.grid_fine_step, c.igpso.threads);
+  const auto grid_trips = static_cast<std::size_t>(s.grid.evaluations);
+  if (progress) progress(grid_trips, grid_trips + jobs.size() * budget);
   s.runs.resize(jobs.size());
   parallel_for(jobs.size(), c.igpso.threads, [&](std::size_t index) {
     const auto& [algo, seed] = jobs[index];
@@ -148,7 +154,9 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
       run = run_pagmo(algo, f, c.problem.box, c.igpso.swarm_size, c.igpso.iterations - 1, seed);
     }
     s.runs[index] = std::move(run);
-  }, progress);
+  }, [&](std::size_t done, std::size_t all) {
+    if (progress) progress(grid_trips + done * budget, grid_trips + all * budget);
+  });
   return s;
 }
 

@@ -46,6 +46,18 @@ void scan(const Fitness& f, const std::vector<std::vector<double>>& axes, int th
 
 }  // namespace
 
+std::size_t planned_grid_evaluations(const Box& box, const std::vector<double>& coarse_step,
+                                     const std::vector<double>& fine_step) {
+  std::size_t coarse = 1, fine = 1;
+  for (std::size_t d = 0; d < box.dim(); ++d) {
+    coarse *= axis(box.lower[d], box.upper[d], coarse_step[d]).size();
+    // +-2 coarse steps around an interior best; at the box's edge the fine grid is smaller.
+    const double half = std::min(2.0 * coarse_step[d], 0.5 * (box.upper[d] - box.lower[d]));
+    fine *= axis(0.0, 2.0 * half, fine_step[d]).size();
+  }
+  return coarse + fine;
+}
+
 GridResult grid_search(const Fitness& f, const Box& box, const std::vector<double>& coarse_step,
                        const std::vector<double>& fine_step, int threads) {
   GridResult r;

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "pgaccs/experiments/png_experiment.h"
 #include "pgaccs/io/optimize_file.h"
+#include "pgaccs/opt/baselines.h"
 #include "test_util.h"
 
 using namespace pgaccs;
@@ -130,4 +133,43 @@ TEST(PaperC, OptimumAndExperimentDAreTimeStepConverged) {
   const double d_fine = soc_cost_at(0.005, *c.imposed_glide_accel_mps2);
   EXPECT_NEAR(d_coarse, d_fine, 0.001 * d_fine);
   EXPECT_NEAR(d_mid, d_fine, 0.001 * d_fine);
+}
+
+TEST(GridSearch, PlansAtMostWhatItEvaluatesAndExactlyThatForAnInteriorBest) {
+  const Box box{{0.0, -2.0}, {2.0, 0.0}};
+  const std::vector<double> coarse{0.1, 0.02}, fine{0.01, 0.002};
+  const std::size_t planned = planned_grid_evaluations(box, coarse, fine);
+  EXPECT_EQ(planned, 21u * 101u + 41u * 41u);  // the coarse grid, then +-2 coarse steps at the fine step
+  for (const auto& [best, interior] : {std::pair{Point{0.73, -1.31}, true}, std::pair{Point{0.0, -1.31}, false},
+                                       std::pair{Point{2.0, 0.0}, false}}) {
+    const Fitness bowl = [best = best](const Point& x) {
+      return (x[0] - best[0]) * (x[0] - best[0]) + (x[1] - best[1]) * (x[1] - best[1]);
+    };
+    const GridResult r = grid_search(bowl, box, coarse, fine, 1);
+    if (interior) {
+      EXPECT_EQ(static_cast<std::size_t>(r.evaluations), planned);
+    } else {
+      EXPECT_LT(static_cast<std::size_t>(r.evaluations), planned);  // the fine grid is cut at the box's edge
+    }
+  }
+}
+
+TEST(BaselineStudy, CountsTripsSoThatTheLastReportIsTheWholeWork) {
+  OptimizeConfig c = load_optimize_file(repo_path("experiments/c_png_igpso_cycle_average.toml"));
+  c.problem.trip.dt_s = 0.1;  // a small study: the counting, not the optimum, is under test
+  c.igpso.swarm_size = 6;  // DE needs 5
+  c.igpso.iterations = 3;
+  c.grid_coarse_step = {0.5, 0.5};
+  c.grid_fine_step = {0.25, 0.25};
+  std::vector<std::pair<std::size_t, std::size_t>> reports;
+  const BaselineStudy s = run_baseline_study(c, 2, [&](std::size_t done, std::size_t all) { reports.emplace_back(done, all); }, 1);
+  ASSERT_GE(reports.size(), 3u);
+  const std::size_t runs = s.runs.size();  // 2 IGPSO seeds and 4 pagmo algorithms x 1 seed
+  EXPECT_EQ(runs, 6u);
+  const std::size_t all = static_cast<std::size_t>(s.grid.evaluations) + runs * static_cast<std::size_t>(s.budget);
+  EXPECT_EQ(reports.front().first, 0u);
+  EXPECT_GE(reports.front().second, all);  // planned before the grid: at most the fine grid too many
+  EXPECT_EQ(reports[1], std::make_pair(static_cast<std::size_t>(s.grid.evaluations), all));
+  EXPECT_EQ(reports.back(), std::make_pair(all, all));
+  for (std::size_t k = 2; k < reports.size(); ++k) EXPECT_GT(reports[k].first, reports[k - 1].first);
 }

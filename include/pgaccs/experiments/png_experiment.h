@@ -47,8 +47,9 @@ struct BaselineStudy {
 
 /// Grid, then IGPSO and pagmo's PSO, SGA, DE, CMA-ES for seeds 1..n, all with
 /// swarm_size x iterations evaluations.
-/// @param progress called with (runs finished, runs in all): (0, n) before the grid, then after
-///        each optimiser run, from the worker that finished it (serialised)
+/// @param progress called with (trips done, trips in all), the unit of work: (0, planned) before
+///        the grid, (grid's, all) after it, then after each optimiser run (its budget) from the
+///        worker that finished it (serialised); the total is exact from the grid's end
 /// @param pagmo_seeds seeds for each pagmo algorithm (< 0: as many as IGPSO's, 0: none)
 [[nodiscard]] BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
                                                const std::function<void(std::size_t done, std::size_t all)>& progress = {},

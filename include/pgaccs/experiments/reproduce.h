@@ -18,8 +18,8 @@ struct ReproduceOptions {
   /// sensitivity): for smoke tests, not for reading.
   bool quick = false;
   std::function<void(const std::string&)> progress;  ///< a stage begins (kReproduceStages of them)
-  /// Within the long stages (baselines, sensitivity, validation, real cars): optimisations (runs
-  /// for validation) done of all.
+  /// Within the long stages: done of all, in trips for the baselines (the grid's and each run's
+  /// budget), optimisations for the sensitivity and the real cars, runs for validation.
   std::function<void(std::size_t done, std::size_t all)> count;
 };
 

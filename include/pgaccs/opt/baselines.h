@@ -23,6 +23,11 @@ struct GridResult {
 [[nodiscard]] GridResult grid_search(const Fitness& f, const Box& box, const std::vector<double>& coarse_step,
                                      const std::vector<double>& fine_step, int threads);
 
+/// Evaluations grid_search makes at most: the coarse grid's, and the fine grid's around an interior
+/// best (for progress: the fine grid is smaller where the best lies at the box's edge).
+[[nodiscard]] std::size_t planned_grid_evaluations(const Box& box, const std::vector<double>& coarse_step,
+                                                   const std::vector<double>& fine_step);
+
 /// One optimizer run with the best fitness after each evaluation.
 struct OptimizerRun {
   std::string algorithm;
