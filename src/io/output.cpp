@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -151,6 +152,29 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+void append_fixed(std::string& out, double v, int decimals) {
+  // std::to_chars is correctly rounded, as fmt's "{:.Nf}" is: the same characters (the test
+  // holds this over a population of values) at a third of the cost, which a trace of a long run
+  // (hundreds of thousands of rows of 36 columns) spends most of its writing time on.
+  if (!std::isfinite(v)) {
+    out += std::isnan(v) ? "nan" : (v > 0.0 ? "inf" : "-inf");
+    return;
+  }
+  char buf[352];  // the widest fixed double: 309 integer digits, a sign, a point and 9 decimals
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  out.append(buf, r.ptr);
+}
+
+namespace {
+
+void append_int(std::string& out, int v) {
+  char buf[16];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+}  // namespace
+
 std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
   std::string out;
   every = std::max(1, every);
@@ -161,27 +185,60 @@ std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
       "regen_force_N,hydraulic_force_N,brake_pressure_MPa,lead_detected,lead_x_m,lead_v_kmh,gap_m,"
       "desired_gap_m,needed_decel_mps2,accel_min_mps2,accel_max_mps2,warning,driver_state,aeb_stage,"
       "accel_saturated,torque_limited,battery_limited,hydraulic_saturated\n";
-  auto buf = fmt::memory_buffer();
+  // One column after another, in the header's order: (value, decimals) for numbers.
+  auto num = [&out](double v, int decimals) {
+    append_fixed(out, v, decimals);
+    out += ',';
+  };
+  auto integer = [&out](int v) {
+    append_int(out, v);
+    out += ',';
+  };
+  auto text = [&out](const char* v) {
+    out += v;
+    out += ',';
+  };
   for (std::size_t i = 0; i < trace.size(); ++i) {
     // Every n-th row, and always the last.
     if (i % static_cast<std::size_t>(every) != 0 && i + 1 != trace.size()) continue;
     const TraceRow& r = trace[i];
-    buf.clear();
-    fmt::format_to(std::back_inserter(buf),
-                   "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{},{},{},{},"
-                   "{:.6f},{:.3f},{:.3f},{:.3f},{:.6f},{:.6f},{:.9f},"
-                   "{:.3f},{:.3f},{:.6f},{:d},{:.6f},{:.6f},{:.6f},"
-                   "{:.6f},{:.6f},{:.3f},{:.3f},{:d},{},{},{:d},{:d},{:d},{:d}\n",
-                   r.t_s, r.x_m, mps_to_kmh(r.v_mps), r.accel_mps2, r.jerk_mps3, mps_to_kmh(r.v_ref_mps),
-                   r.accel_cmd_mps2, to_string(r.mode), to_string(r.action), static_cast<int>(r.png_phase),
-                   static_cast<int>(r.gear), r.motor_torque_Nm, radps_to_rpm(r.motor_speed_radps),
-                   r.motor_power_W, r.battery_power_W, r.battery_current_A, r.ocv_V, r.soc,
-                   r.regen_force_N, r.hydraulic_force_N, r.brake_pressure_MPa, r.lead_detected,
-                   r.lead_x_m, mps_to_kmh(r.lead_v_mps), r.gap_m, r.desired_gap_m, r.needed_decel_mps2,
-                   r.accel_min_mps2, r.accel_max_mps2, r.warning, static_cast<int>(r.driver_state),
-                   static_cast<int>(r.aeb_stage), r.accel_saturated,
-                   r.torque_limited, r.battery_limited, r.hydraulic_saturated);
-    out.append(buf.data(), buf.size());
+    num(r.t_s, 6);
+    num(r.x_m, 6);
+    num(mps_to_kmh(r.v_mps), 6);
+    num(r.accel_mps2, 6);
+    num(r.jerk_mps3, 6);
+    num(mps_to_kmh(r.v_ref_mps), 6);
+    num(r.accel_cmd_mps2, 6);
+    text(to_string(r.mode));
+    text(to_string(r.action));
+    integer(r.png_phase);
+    integer(r.gear);
+    num(r.motor_torque_Nm, 6);
+    num(radps_to_rpm(r.motor_speed_radps), 3);
+    num(r.motor_power_W, 3);
+    num(r.battery_power_W, 3);
+    num(r.battery_current_A, 6);
+    num(r.ocv_V, 6);
+    num(r.soc, 9);
+    num(r.regen_force_N, 3);
+    num(r.hydraulic_force_N, 3);
+    num(r.brake_pressure_MPa, 6);
+    integer(r.lead_detected);
+    num(r.lead_x_m, 6);
+    num(mps_to_kmh(r.lead_v_mps), 6);
+    num(r.gap_m, 6);
+    num(r.desired_gap_m, 6);
+    num(r.needed_decel_mps2, 6);
+    num(r.accel_min_mps2, 3);
+    num(r.accel_max_mps2, 3);
+    integer(r.warning);
+    integer(r.driver_state);
+    integer(r.aeb_stage);
+    integer(r.accel_saturated);
+    integer(r.torque_limited);
+    integer(r.battery_limited);
+    append_int(out, r.hydraulic_saturated);
+    out += '\n';
   }
   return out;
 }

@@ -37,6 +37,10 @@ void finish_output_directory(const OutputDirectory& out);
 /// @throws std::runtime_error naming the path if the file cannot be written
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// Appends v with `decimals` digits after the point, as fmt's "{:.Nf}" would (nan, inf, -inf for
+/// what is not a finite number).
+void append_fixed(std::string& out, double v, int decimals);
+
 /// The CSV header and rows (columns documented in docs/outputs.md): every n-th row and the last.
 [[nodiscard]] std::string trace_csv(const std::vector<TraceRow>& trace, int every = 1);
 

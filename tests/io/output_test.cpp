@@ -1,0 +1,89 @@
+// What the CSV writers print: the trace's numbers exactly as fmt's "{:.Nf}" prints them.
+
+#include "pgaccs/io/output.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pgaccs;
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  std::string out;
+  append_fixed(out, v, decimals);
+  return out;
+}
+
+}  // namespace
+
+TEST(TraceCsv, FixedNumbersAreFmtsToTheLastCharacterOverAPopulation) {
+  // Values a trace holds (log-uniform magnitudes of either sign, 1e-12 to 1e12), the halfway
+  // cases that decide rounding (k + 0.5 units of the last decimal, which binary cannot always
+  // hold), whole numbers, and the edges: zeros of both signs, the smallest and largest doubles.
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> exponent(-12.0, 12.0), unit(0.0, 1.0);
+  std::vector<double> values{0.0,
+                             -0.0,
+                             1e-300,
+                             -1e-300,
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::min(),
+                             std::numeric_limits<double>::max(),
+                             -std::numeric_limits<double>::max(),
+                             1e9,
+                             -1e9,
+                             0.5,
+                             -0.5,
+                             2.5e-7,
+                             -4.9999995e-7};
+  for (int i = 0; i < 200000; ++i) {
+    const double magnitude = std::pow(10.0, exponent(rng));
+    values.push_back(unit(rng) < 0.5 ? -magnitude : magnitude);
+  }
+  for (int decimals : {3, 6, 9}) {
+    const double ulp = std::pow(10.0, -decimals);
+    for (int k = -20000; k <= 20000; ++k) values.push_back((k + 0.5) * ulp);
+    for (int k = -2000; k <= 2000; ++k) values.push_back(static_cast<double>(k));
+  }
+  std::size_t differ = 0;
+  for (int decimals : {3, 6, 9}) {
+    for (double v : values) {
+      const std::string want = fmt::format("{:.{}f}", v, decimals), got = fixed(v, decimals);
+      if (got != want && ++differ <= 5) ADD_FAILURE() << v << " at " << decimals << ": " << got << " != " << want;
+    }
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(fixed(std::numeric_limits<double>::infinity(), 6), fmt::format("{:.6f}", std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(fixed(-std::numeric_limits<double>::infinity(), 6), fmt::format("{:.6f}", -std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(fixed(std::numeric_limits<double>::quiet_NaN(), 6), fmt::format("{:.6f}", std::numeric_limits<double>::quiet_NaN()));
+}
+
+TEST(TraceCsv, EveryRowHasTheHeadersColumnsAndEveryNthRowAndTheLastAreKept) {
+  std::vector<TraceRow> trace(8);
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    trace[i].t_s = 0.01 * static_cast<double>(i + 1);
+    trace[i].gear = 2;
+    trace[i].needed_decel_mps2 = 1e9;  // the sentinel the trace writes for "none"
+    trace[i].accel_min_mps2 = -1e9;
+  }
+  const std::string csv = trace_csv(trace, 3);
+  ASSERT_EQ(csv.back(), '\n');
+  std::vector<std::string> lines;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u + 4u);  // the header, rows 0, 3 and 6, and the last (7)
+  auto columns = [](const std::string& line) { return 1 + std::count(line.begin(), line.end(), ','); };
+  for (const std::string& l : lines) EXPECT_EQ(columns(l), columns(lines.front())) << l;
+  EXPECT_EQ(lines[1].substr(0, 9), "0.010000,");
+  EXPECT_NE(lines[1].find(",1000000000.000000,-1000000000.000,"), std::string::npos) << lines[1];
+}
