@@ -183,7 +183,7 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
     progress.update(fmt::format("{}: iteration {:2d}/{} ({:>4}) best SOC cost {:.6f} at a_x1 = {:.4f}, a_x2 = {:.4f}",
                                 cfg.name, it.iteration + 1, cfg.igpso.iterations, it.step, it.best_fitness,
                                 it.best_point[0], it.best_point[1]));
-  });
+  }, trace_every);
   progress.done();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j = png_experiment_json(cfg, r);
@@ -191,9 +191,10 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
   const std::string result_text = j.dump(2) + "\n";  // before any file: nothing half written if it fails
   write_file_atomically(out_file(c.out_dir, "history.csv"), igpso_history_csv(r.igpso));
   write_file_atomically(out_file(c.out_dir, "population.csv"), igpso_population_csv(r.igpso));
-  write_file_atomically(out_file(c.out_dir, "png_trace.csv"), trace_csv(r.png_trace.trace, trace_every));
-  write_file_atomically(out_file(c.out_dir, "cc_trace.csv"), trace_csv(r.cc_trace.trace, trace_every));
-  if (r.imposed) write_file_atomically(out_file(c.out_dir, "imposed_trace.csv"), trace_csv(r.imposed_trace.trace, trace_every));
+  // The traces were kept every trace_every-th step as they ran (the same steps as `run --trace-every`).
+  write_file_atomically(out_file(c.out_dir, "png_trace.csv"), trace_csv(r.png_trace.trace));
+  write_file_atomically(out_file(c.out_dir, "cc_trace.csv"), trace_csv(r.cc_trace.trace));
+  if (r.imposed) write_file_atomically(out_file(c.out_dir, "imposed_trace.csv"), trace_csv(r.imposed_trace.trace));
   write_file_atomically(out_file(c.out_dir, "result.json"), result_text);  // last
   finish_output_directory(out);
   if (!c.quiet) {

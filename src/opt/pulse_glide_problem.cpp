@@ -103,13 +103,16 @@ Fitness pulse_glide_fitness(const PulseGlideProblem& p) {
   return [p](const Point& x) { return evaluate_pulse_glide(p, x[0], x[1]).fitness; };
 }
 
-TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_accel_mps2, RunResult* trace) {
+TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_accel_mps2, RunResult* trace,
+                     int trace_every) {
   TripFigures t;
   t.pulse_accel_mps2 = pulse_accel_mps2;
   t.glide_accel_mps2 = glide_accel_mps2;
   RunResult local;
   RunResult& r = trace ? *trace : local;
-  r = simulate(s, trace ? RunOptions{} : RunOptions::summary_only());
+  RunOptions with_trace;
+  with_trace.trace_every = trace_every;
+  r = simulate(s, trace ? with_trace : RunOptions::summary_only());
   t.summary = r.summary;
   t.end_kinetic_J = r.summary.energy.kinetic_end_J;
   if (s.controller.cruise != CruiseMode::PulseAndGlide) {
@@ -128,10 +131,11 @@ TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_ac
 }
 
 PulseGlideComparison compare_with_cc(const Scenario& trip, double pulse_accel_mps2, double glide_accel_mps2,
-                                     RunResult* png_trace, RunResult* cc_trace) {
+                                     RunResult* png_trace, RunResult* cc_trace, int trace_every) {
   PulseGlideComparison c;
-  c.png = run_trip(with_pulse_glide(trip, pulse_accel_mps2, glide_accel_mps2), pulse_accel_mps2, glide_accel_mps2, png_trace);
-  c.cc = run_trip(constant_speed_twin(trip), 0.0, 0.0, cc_trace);
+  c.png = run_trip(with_pulse_glide(trip, pulse_accel_mps2, glide_accel_mps2), pulse_accel_mps2, glide_accel_mps2, png_trace,
+                   trace_every);
+  c.cc = run_trip(constant_speed_twin(trip), 0.0, 0.0, cc_trace, trace_every);
   const double soc_png = c.png.summary.soc_cost(), soc_cc = c.cc.summary.soc_cost();
   const double e_png = c.png.summary.energy.battery_net_J(), e_cc = c.cc.summary.energy.battery_net_J();
   c.soc_saving_percent = 100.0 * (soc_cc - soc_png) / soc_cc;

@@ -21,11 +21,14 @@ struct PngExperimentResult {
   IgpsoResult igpso;
   PulseGlideComparison optimum;                  ///< C: optimum against CC
   std::optional<PulseGlideComparison> imposed;   ///< D: the optimum's pulse, imposed glide
-  RunResult png_trace, cc_trace, imposed_trace;  ///< at the trip's own time step
+  RunResult png_trace, cc_trace, imposed_trace;  ///< at the trip's own time step, every trace_every-th step
 };
 
+/// @param trace_every the traces keep every n-th step and the last: kept as they are written,
+///        not thinned from a whole trace afterwards (60,000 rows of 0.3 kB for a 5 km trip)
 [[nodiscard]] PngExperimentResult run_png_experiment(const OptimizeConfig& c,
-                                                     const std::function<void(const IgpsoIteration&)>& on_iteration = {});
+                                                     const std::function<void(const IgpsoIteration&)>& on_iteration = {},
+                                                     int trace_every = 1);
 
 /// A PnG-against-CC table as result.json and summary.json write it.
 [[nodiscard]] nlohmann::json comparison_json(const PulseGlideComparison& c);

@@ -78,10 +78,11 @@ struct PulseGlideComparison {
   double corrected_energy_saving_percent = 0.0;
 };
 
+/// @param trace_every the trace keeps every n-th step and the last (RunOptions::trace_every)
 [[nodiscard]] TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_accel_mps2,
-                                   RunResult* trace = nullptr);
+                                   RunResult* trace = nullptr, int trace_every = 1);
 [[nodiscard]] PulseGlideComparison compare_with_cc(const Scenario& trip, double pulse_accel_mps2,
                                                    double glide_accel_mps2, RunResult* png_trace = nullptr,
-                                                   RunResult* cc_trace = nullptr);
+                                                   RunResult* cc_trace = nullptr, int trace_every = 1);
 
 }  // namespace pgaccs
