@@ -8,6 +8,7 @@
 
 #include "pgaccs/experiments/sweep.h"
 #include "pgaccs/io/optimize_file.h"
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/paths.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/io/sweep_file.h"
@@ -67,6 +68,22 @@ void BM_NedcTraceOn(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_NedcTraceOn)->Unit(benchmark::kMillisecond);
+
+// Writing that trace as trace.csv (118,000 rows of 36 columns), what `pgaccs cycle nedc` spends
+// most of its time on.
+void BM_NedcTraceCsv(benchmark::State& state) {
+  Simulator sim(nedc_scenario());
+  const RunResult r = sim.run();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string csv = trace_csv(r.trace);
+    bytes += csv.size();
+    benchmark::DoNotOptimize(csv.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(r.trace.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
+}
+BENCHMARK(BM_NedcTraceCsv)->Unit(benchmark::kMillisecond);
 
 Scenario cruise_with_lead(bool paper_controller) {
   Scenario s;
