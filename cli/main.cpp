@@ -550,8 +550,8 @@ int reproduce(const Common& c, int seeds, int pagmo_seeds, bool no_report, bool 
     }
     stage_t0 = std::chrono::steady_clock::now();
   };
-  o.count = [&](std::size_t done, std::size_t all) {
-    if (done > 0) within.update(fmt::format("          {} of {} done {}", done, all, elapsed_and_eta(stage_t0, done, all)), done == all);
+  o.count = [&](std::size_t done, std::size_t all, const char* unit) {
+    if (done > 0) within.update(fmt::format("          {} of {} {} {}", done, all, unit, elapsed_and_eta(stage_t0, done, all)), done == all);
   };
   (void)reproduce_paper(o);
   if (!no_report) {

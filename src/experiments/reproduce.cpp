@@ -28,8 +28,8 @@ struct Context {
   void say(const std::string& s) const {
     if (o.progress) o.progress(s);
   }
-  void count(std::size_t done, std::size_t all) const {
-    if (o.count) o.count(done, all);
+  void count(std::size_t done, std::size_t all, const char* unit) const {
+    if (o.count) o.count(done, all, unit);
   }
   std::string data(const std::string& rel) const { return (fs::path(o.data_root) / rel).string(); }
   std::string out(const std::string& rel) const { return (fs::path(o.out_dir) / rel).string(); }
@@ -144,7 +144,7 @@ void settle_on_best_optimum(const Context& c, nlohmann::json& block, nlohmann::j
 nlohmann::json run_validation_section(const Context& c) {
   ValidationOptions vo;
   vo.vehicles_dir = c.data("vehicles");
-  vo.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all); };
+  vo.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all, "runs"); };
   const ValidationResult r =
       run_validation(load_validation_reference(c.data("data/validation/epa_2022_unadjusted.csv")), vo);
   write_file_atomically(c.out("validation/validation.csv"), validation_csv(r));
@@ -170,7 +170,7 @@ nlohmann::json run_real_car_section(const Context& c) {
   ro.trip_template = load_scenario_file(c.data("scenarios/c_png_trip.toml")).scenario;
   ro.measured_zero_torque_losses =
       load_zero_torque_loss_data(c.data("data/motor_maps/advisor/fits.csv"), c.data("data/validation/epa_2022_road_load.csv"));
-  ro.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all); };
+  ro.progress = [&c](std::size_t done, std::size_t all) { c.count(done, all, "points"); };
   const std::vector<RealCarPngRow> rows = run_real_car_png(ro);
   write_file_atomically(c.out("real_cars/png_vs_cc.csv"), real_car_png_csv(rows));
   return real_car_png_json(rows);
@@ -262,7 +262,7 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     c.say(fmt::format("baselines ({}): grid, IGPSO x {} seeds, pagmo PSO/SGA/DE/CMA-ES x {} seeds", key, o.seeds,
                       pagmo_seeds));
     const BaselineStudy study =
-        run_baseline_study(*config, o.seeds, [&c](std::size_t done, std::size_t all) { c.count(done, all); }, pagmo_seeds);
+        run_baseline_study(*config, o.seeds, [&c](std::size_t done, std::size_t all) { c.count(done, all, "trips"); }, pagmo_seeds);
     write_file_atomically(c.out("baselines/" + key + "_convergence.csv"), baseline_convergence_csv(study));
     j["baselines"][key] = baseline_study_json(study);
     if (key == "trip_soc_cost") {
@@ -304,7 +304,7 @@ nlohmann::json reproduce_paper(const ReproduceOptions& o) {
     } else {
       found[k] = run_pagmo("cmaes", f, s.problem.box, s.igpso.swarm_size, s.igpso.iterations - 1, s.igpso.seed);
     }
-  }, [&c](std::size_t done, std::size_t all) { c.count(done, all); });
+  }, [&c](std::size_t done, std::size_t all) { c.count(done, all, "optimisations"); });
   nlohmann::json sens = nlohmann::json::array();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const OptimizerRun& best = found[2 * i].best_fitness <= found[2 * i + 1].best_fitness ? found[2 * i] : found[2 * i + 1];

@@ -18,9 +18,10 @@ struct ReproduceOptions {
   /// sensitivity): for smoke tests, not for reading.
   bool quick = false;
   std::function<void(const std::string&)> progress;  ///< a stage begins (kReproduceStages of them)
-  /// Within the long stages: done of all, in trips for the baselines (the grid's and each run's
-  /// budget), optimisations for the sensitivity and the real cars, runs for validation.
-  std::function<void(std::size_t done, std::size_t all)> count;
+  /// Within the long stages: done of all, in the unit named: trips for the baselines (the grid's
+  /// and each run's budget), optimisations for the sensitivity, points (car, speed, glide state)
+  /// for the real cars, runs for validation.
+  std::function<void(std::size_t done, std::size_t all, const char* unit)> count;
 };
 
 /// The stages reproduce_paper announces through ReproduceOptions::progress (A1 to the strings of cars).
