@@ -141,8 +141,13 @@ int run_and_write(const Scenario& scenario, const LoadedScenario* loaded, const 
   Simulator sim(scenario);
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   RunOptions ro;
-  ro.record_trace = !t.no_trace;
   ro.trace_every = t.trace_every;
+  // The trace goes to its file as the run makes it: a long run's does not have to fit in memory.
+  std::optional<TraceCsvFile> trace;
+  if (!t.no_trace) {
+    trace.emplace(out_file(c.out_dir, "trace.csv"));
+    ro.trace_sink = [&trace](const TraceRow& row) { trace->add(row); };
+  }
   Progress progress(c.quiet || sim.expected_steps() < 2'000'000);
   if (progress.enabled()) {
     ro.progress = [&](double f) { progress.update(fmt::format("{}: {:3.0f} %", scenario.name, 100.0 * f), f >= 1.0); };
@@ -153,7 +158,7 @@ int run_and_write(const Scenario& scenario, const LoadedScenario* loaded, const 
   j["scenario"] = scenario_json(scenario);
   j["provenance"] = provenance_json(inputs, cmdline);
   const std::string summary_text = j.dump(2) + "\n";  // before any file: nothing half written if it fails
-  if (!t.no_trace) write_file_atomically(out_file(c.out_dir, "trace.csv"), trace_csv(r.trace));
+  if (trace) trace->commit();
   write_file_atomically(out_file(c.out_dir, "summary.json"), summary_text);  // last: it describes the rest
   finish_output_directory(out);
   if (!c.quiet) {

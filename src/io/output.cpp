@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "pgaccs/io/errors.h"
@@ -128,11 +129,20 @@ void finish_output_directory(const OutputDirectory& out) {
   write_file_atomically((fs::path(out.dir) / kManifest).string(), text);
 }
 
+namespace {
+
+// Where a file is written before it is renamed into place (the name is_stale_temporary knows).
+std::filesystem::path temporary_for(const std::filesystem::path& target) {
+  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
+  return target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp.{}", target.filename().string(), ::getpid());
+  const fs::path tmp = temporary_for(target);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp.string()));
@@ -175,17 +185,17 @@ void append_int(std::string& out, int v) {
 
 }  // namespace
 
-std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
-  std::string out;
-  every = std::max(1, every);
-  out.reserve(64 + trace.size() / static_cast<std::size_t>(every) * 380);
-  out +=
-      "t_s,x_m,v_kmh,accel_mps2,jerk_mps3,v_ref_kmh,accel_cmd_mps2,mode,action,png_state,gear,"
-      "motor_torque_Nm,motor_speed_rpm,motor_power_W,battery_power_W,battery_current_A,ocv_V,soc,"
-      "regen_force_N,hydraulic_force_N,brake_pressure_MPa,lead_detected,lead_x_m,lead_v_kmh,gap_m,"
-      "desired_gap_m,needed_decel_mps2,accel_min_mps2,accel_max_mps2,warning,driver_state,aeb_stage,"
-      "accel_saturated,torque_limited,battery_limited,hydraulic_saturated\n";
-  // One column after another, in the header's order: (value, decimals) for numbers.
+namespace {
+
+constexpr const char* kTraceHeader =
+    "t_s,x_m,v_kmh,accel_mps2,jerk_mps3,v_ref_kmh,accel_cmd_mps2,mode,action,png_state,gear,"
+    "motor_torque_Nm,motor_speed_rpm,motor_power_W,battery_power_W,battery_current_A,ocv_V,soc,"
+    "regen_force_N,hydraulic_force_N,brake_pressure_MPa,lead_detected,lead_x_m,lead_v_kmh,gap_m,"
+    "desired_gap_m,needed_decel_mps2,accel_min_mps2,accel_max_mps2,warning,driver_state,aeb_stage,"
+    "accel_saturated,torque_limited,battery_limited,hydraulic_saturated\n";
+
+// One row, the columns in the header's order.
+void append_trace_row(std::string& out, const TraceRow& r) {
   auto num = [&out](double v, int decimals) {
     append_fixed(out, v, decimals);
     out += ',';
@@ -198,49 +208,93 @@ std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
     out += v;
     out += ',';
   };
+  num(r.t_s, 6);
+  num(r.x_m, 6);
+  num(mps_to_kmh(r.v_mps), 6);
+  num(r.accel_mps2, 6);
+  num(r.jerk_mps3, 6);
+  num(mps_to_kmh(r.v_ref_mps), 6);
+  num(r.accel_cmd_mps2, 6);
+  text(to_string(r.mode));
+  text(to_string(r.action));
+  integer(r.png_phase);
+  integer(r.gear);
+  num(r.motor_torque_Nm, 6);
+  num(radps_to_rpm(r.motor_speed_radps), 3);
+  num(r.motor_power_W, 3);
+  num(r.battery_power_W, 3);
+  num(r.battery_current_A, 6);
+  num(r.ocv_V, 6);
+  num(r.soc, 9);
+  num(r.regen_force_N, 3);
+  num(r.hydraulic_force_N, 3);
+  num(r.brake_pressure_MPa, 6);
+  integer(r.lead_detected);
+  num(r.lead_x_m, 6);
+  num(mps_to_kmh(r.lead_v_mps), 6);
+  num(r.gap_m, 6);
+  num(r.desired_gap_m, 6);
+  num(r.needed_decel_mps2, 6);
+  num(r.accel_min_mps2, 3);
+  num(r.accel_max_mps2, 3);
+  integer(r.warning);
+  integer(r.driver_state);
+  integer(r.aeb_stage);
+  integer(r.accel_saturated);
+  integer(r.torque_limited);
+  integer(r.battery_limited);
+  append_int(out, r.hydraulic_saturated);
+  out += '\n';
+}
+
+}  // namespace
+
+std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
+  std::string out;
+  every = std::max(1, every);
+  out.reserve(64 + trace.size() / static_cast<std::size_t>(every) * 380);
+  out += kTraceHeader;
   for (std::size_t i = 0; i < trace.size(); ++i) {
     // Every n-th row, and always the last.
     if (i % static_cast<std::size_t>(every) != 0 && i + 1 != trace.size()) continue;
-    const TraceRow& r = trace[i];
-    num(r.t_s, 6);
-    num(r.x_m, 6);
-    num(mps_to_kmh(r.v_mps), 6);
-    num(r.accel_mps2, 6);
-    num(r.jerk_mps3, 6);
-    num(mps_to_kmh(r.v_ref_mps), 6);
-    num(r.accel_cmd_mps2, 6);
-    text(to_string(r.mode));
-    text(to_string(r.action));
-    integer(r.png_phase);
-    integer(r.gear);
-    num(r.motor_torque_Nm, 6);
-    num(radps_to_rpm(r.motor_speed_radps), 3);
-    num(r.motor_power_W, 3);
-    num(r.battery_power_W, 3);
-    num(r.battery_current_A, 6);
-    num(r.ocv_V, 6);
-    num(r.soc, 9);
-    num(r.regen_force_N, 3);
-    num(r.hydraulic_force_N, 3);
-    num(r.brake_pressure_MPa, 6);
-    integer(r.lead_detected);
-    num(r.lead_x_m, 6);
-    num(mps_to_kmh(r.lead_v_mps), 6);
-    num(r.gap_m, 6);
-    num(r.desired_gap_m, 6);
-    num(r.needed_decel_mps2, 6);
-    num(r.accel_min_mps2, 3);
-    num(r.accel_max_mps2, 3);
-    integer(r.warning);
-    integer(r.driver_state);
-    integer(r.aeb_stage);
-    integer(r.accel_saturated);
-    integer(r.torque_limited);
-    integer(r.battery_limited);
-    append_int(out, r.hydraulic_saturated);
-    out += '\n';
+    append_trace_row(out, trace[i]);
   }
   return out;
+}
+
+TraceCsvFile::TraceCsvFile(std::string path) : path_(std::move(path)), tmp_(temporary_for(path_).string()) {
+  out_.open(tmp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error(fmt::format("{}: cannot open for writing", tmp_));
+  buffer_.reserve(kFlushBytes + 1024);
+  buffer_ += kTraceHeader;
+}
+
+TraceCsvFile::~TraceCsvFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);  // an abandoned trace leaves nothing behind
+}
+
+void TraceCsvFile::add(const TraceRow& row) {
+  append_trace_row(buffer_, row);
+  if (buffer_.size() >= kFlushBytes) flush();
+}
+
+void TraceCsvFile::flush() {
+  out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  buffer_.clear();
+  if (!out_) throw std::runtime_error(fmt::format("{}: write failed (disk full?)", tmp_));
+}
+
+void TraceCsvFile::commit() {
+  flush();
+  out_.close();
+  if (!out_) throw std::runtime_error(fmt::format("{}: write failed (disk full?)", tmp_));
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path_, ec.message()));
+  committed_ = true;
 }
 
 namespace {

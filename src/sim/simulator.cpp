@@ -696,12 +696,13 @@ Summary Simulator::summary() const noexcept {
 RunResult Simulator::run(const RunOptions& options) {
   RunResult result;
   const int every = std::max(1, options.trace_every);
-  if (options.record_trace) {
+  if (options.record_trace && !options.trace_sink) {  // with a sink the rows go there, not to memory
     result.trace.reserve(static_cast<std::size_t>(expected_steps() / every + 2));
   }
   const long long progress_stride = 1 << 16;
   long long k = 0;
-  const bool rows = options.record_trace || options.on_step;
+  const bool keep = options.record_trace || options.trace_sink;
+  const bool rows = keep || options.on_step;
   while (!done()) {
     ++k;
     if (!rows) {
@@ -709,7 +710,13 @@ RunResult Simulator::run(const RunOptions& options) {
     } else {
       const TraceRow& row = step();
       if (options.on_step) options.on_step(row);
-      if (options.record_trace && (k % every == 0 || done())) result.trace.push_back(row);
+      if (keep && (k % every == 0 || done())) {
+        if (options.trace_sink) {
+          options.trace_sink(row);
+        } else {
+          result.trace.push_back(row);
+        }
+      }
     }
     if (options.progress && k % progress_stride == 0) {
       const double total = static_cast<double>(expected_steps());

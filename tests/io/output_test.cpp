@@ -1,18 +1,26 @@
-// What the CSV writers print: the trace's numbers exactly as fmt's "{:.Nf}" prints them.
+// What the CSV writers print: the trace's numbers exactly as fmt's "{:.Nf}" prints them, in
+// memory or streamed to a file.
 
 #include "pgaccs/io/output.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "pgaccs/sim/simulator.h"
+#include "test_util.h"
 
 using namespace pgaccs;
 
@@ -86,4 +94,43 @@ TEST(TraceCsv, EveryRowHasTheHeadersColumnsAndEveryNthRowAndTheLastAreKept) {
   for (const std::string& l : lines) EXPECT_EQ(columns(l), columns(lines.front())) << l;
   EXPECT_EQ(lines[1].substr(0, 9), "0.010000,");
   EXPECT_NE(lines[1].find(",1000000000.000000,-1000000000.000,"), std::string::npos) << lines[1];
+}
+
+TEST(TraceCsvFile, StreamsTheRowsTheTraceKeepsByteForByteAndLeavesNothingWhenAbandoned) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("pgaccs_trace_file_{}", ::getpid());
+  fs::remove_all(dir);
+  for (const char* name : {"a2_cut_in", "b_nedc_regen"}) {
+    for (int every : {1, 7}) {
+      Scenario s = test::shipped(name);
+      RunOptions kept;
+      kept.trace_every = every;
+      const RunResult in_memory = simulate(s, kept);
+      const fs::path path = dir / fmt::format("{}_{}.csv", name, every);
+      RunResult streamed;
+      {
+        TraceCsvFile file(path.string());
+        RunOptions sink;
+        sink.trace_every = every;
+        sink.trace_sink = [&file](const TraceRow& row) { file.add(row); };
+        streamed = simulate(s, sink);
+        EXPECT_FALSE(fs::exists(path)) << "visible before commit";
+        file.commit();
+      }
+      EXPECT_TRUE(streamed.trace.empty()) << "the rows went to memory too";
+      std::ifstream in(path, std::ios::binary);
+      const std::string on_disk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_EQ(on_disk, trace_csv(in_memory.trace)) << name << " every " << every;
+      EXPECT_EQ(streamed.summary.energy.battery_out_J, in_memory.summary.energy.battery_out_J);
+    }
+  }
+  {
+    TraceCsvFile abandoned((dir / "abandoned.csv").string());
+    abandoned.add(TraceRow{});
+  }
+  std::size_t left = 0;
+  for (const auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find(".tmp.") != std::string::npos;
+  EXPECT_EQ(left, 0u);
+  EXPECT_FALSE(fs::exists(dir / "abandoned.csv"));
+  fs::remove_all(dir);
 }

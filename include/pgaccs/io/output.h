@@ -4,6 +4,7 @@
 /// temporary file in the same directory, then renamed) so that a crash never leaves half a file.
 
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,29 @@ void append_fixed(std::string& out, double v, int decimals);
 
 /// The CSV header and rows (columns documented in docs/outputs.md): every n-th row and the last.
 [[nodiscard]] std::string trace_csv(const std::vector<TraceRow>& trace, int every = 1);
+
+/// The same CSV written as the rows come, in bounded memory (a run's trace need not fit in it):
+/// into a temporary beside `path`, renamed into place by commit(); abandoned (an exception, no
+/// commit) it is removed.
+class TraceCsvFile {
+ public:
+  /// @throws std::runtime_error naming the path if it cannot be opened
+  explicit TraceCsvFile(std::string path);
+  TraceCsvFile(const TraceCsvFile&) = delete;
+  TraceCsvFile& operator=(const TraceCsvFile&) = delete;
+  ~TraceCsvFile();
+  /// @throws std::runtime_error if the disk refuses the write
+  void add(const TraceRow& row);
+  /// @throws std::runtime_error if the file cannot be completed or renamed into place
+  void commit();
+
+ private:
+  void flush();
+  static constexpr std::size_t kFlushBytes = 1 << 20;
+  std::string path_, tmp_, buffer_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
 
 /// Summary with units in every key; infinities (no lead seen, never closing) become null.
 [[nodiscard]] nlohmann::json summary_json(const Summary& s);

@@ -23,6 +23,9 @@ struct RunOptions {
   std::function<void(double)> progress;
   /// Called with every step's row, kept or not (a string of cars reads the car ahead from it).
   std::function<void(const TraceRow&)> on_step;
+  /// Called with each row the trace keeps (every trace_every-th and the last), instead of keeping
+  /// it in RunResult::trace: a trace streamed to a file in bounded memory (TraceCsvFile).
+  std::function<void(const TraceRow&)> trace_sink;
 
   /// No trace, no progress: the summary only (fitness evaluations, sweeps).
   [[nodiscard]] static RunOptions summary_only() {
