@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -164,14 +165,18 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 
 void append_fixed(std::string& out, double v, int decimals) {
   // std::to_chars is correctly rounded, as fmt's "{:.Nf}" is: the same characters (the test
-  // holds this over a population of values) at a third of the cost, which a trace of a long run
+  // holds this over a population of values) at half the cost, which a trace of a long run
   // (hundreds of thousands of rows of 36 columns) spends most of its writing time on.
   if (!std::isfinite(v)) {
     out += std::isnan(v) ? "nan" : (v > 0.0 ? "inf" : "-inf");
     return;
   }
-  char buf[352];  // the widest fixed double: 309 integer digits, a sign, a point and 9 decimals
+  char buf[352];  // the widest fixed double: 309 integer digits, a sign, a point and up to 40 decimals
   const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (r.ec != std::errc{}) {
+    out += fmt::format("{:.{}f}", v, decimals);  // more decimals than the buffer holds
+    return;
+  }
   out.append(buf, r.ptr);
 }
 
@@ -182,10 +187,6 @@ void append_int(std::string& out, int v) {
   const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, r.ptr);
 }
-
-}  // namespace
-
-namespace {
 
 constexpr const char* kTraceHeader =
     "t_s,x_m,v_kmh,accel_mps2,jerk_mps3,v_ref_kmh,accel_cmd_mps2,mode,action,png_state,gear,"

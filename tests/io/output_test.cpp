@@ -71,6 +71,8 @@ TEST(TraceCsv, FixedNumbersAreFmtsToTheLastCharacterOverAPopulation) {
     }
   }
   EXPECT_EQ(differ, 0u);
+  // More decimals than the fast path's buffer holds beside the largest double.
+  for (double v : {1.0 / 3.0, -std::numeric_limits<double>::max()}) EXPECT_EQ(fixed(v, 60), fmt::format("{:.60f}", v));
   EXPECT_EQ(fixed(std::numeric_limits<double>::infinity(), 6), fmt::format("{:.6f}", std::numeric_limits<double>::infinity()));
   EXPECT_EQ(fixed(-std::numeric_limits<double>::infinity(), 6), fmt::format("{:.6f}", -std::numeric_limits<double>::infinity()));
   EXPECT_EQ(fixed(std::numeric_limits<double>::quiet_NaN(), 6), fmt::format("{:.6f}", std::numeric_limits<double>::quiet_NaN()));
