@@ -150,7 +150,11 @@ int run_and_write(const Scenario& scenario, const LoadedScenario* loaded, const 
   }
   Progress progress(c.quiet || sim.expected_steps() < 2'000'000);
   if (progress.enabled()) {
-    ro.progress = [&](double f) { progress.update(fmt::format("{}: {:3.0f} %", scenario.name, 100.0 * f), f >= 1.0); };
+    // In thousandths of the planned steps, for the time to go at the pace so far.
+    ro.progress = [&, t0 = std::chrono::steady_clock::now()](double f) {
+      const auto done = static_cast<std::size_t>(1000.0 * f);
+      progress.update(fmt::format("{}: {:3.0f} % {}", scenario.name, 100.0 * f, elapsed_and_eta(t0, done, 1000)), f >= 1.0);
+    };
   }
   const RunResult r = sim.run(ro);
   progress.done();
