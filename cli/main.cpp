@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <optional>
 #include <regex>
 
@@ -427,8 +428,19 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   check_platoon(first.scenario, followers);  // before the output is touched
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   PlatoonOptions po;
-  po.keep_traces = !t.no_trace;
+  po.keep_traces = false;
   po.trace_every = t.trace_every;
+  // Each car's trace goes to its file as the car runs, closed when the next car starts and all
+  // committed at the end: a long string's traces do not have to fit in memory.
+  std::vector<std::unique_ptr<TraceCsvFile>> traces;
+  auto trace_file = [&](std::size_t k) {
+    while (traces.size() <= k) {
+      if (!traces.empty()) traces.back()->close();
+      traces.push_back(std::make_unique<TraceCsvFile>(out_file(c.out_dir, fmt::format("car_{}_trace.csv", traces.size() + 1))));
+    }
+    return traces[k].get();
+  };
+  if (!t.no_trace) po.trace_sink = [&](std::size_t k, const TraceRow& row) { trace_file(k)->add(row); };
   Progress progress(c.quiet || followers.size() < 50);
   po.progress = counter(progress, "platoon", "cars");
   const PlatoonResult r = run_platoon(first.scenario, followers, po);
@@ -452,9 +464,8 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   j["provenance"] = provenance_json(record.files(), cmdline);
   const std::string text = j.dump(2) + "\n";
   if (!t.no_trace) {
-    for (std::size_t k = 0; k < r.cars.size(); ++k) {
-      write_file_atomically(out_file(c.out_dir, fmt::format("car_{}_trace.csv", k + 1)), trace_csv(r.cars[k].run.trace, 1));  // thinned as it ran
-    }
+    if (!r.cars.empty()) (void)trace_file(r.cars.size() - 1);  // a car that kept no row still gets its header
+    for (const auto& f : traces) f->commit();
   }
   write_file_atomically(out_file(c.out_dir, "platoon.csv"), platoon_csv(r));
   write_file_atomically(out_file(c.out_dir, "platoon.json"), text);

@@ -278,6 +278,7 @@ TraceCsvFile::~TraceCsvFile() {
 }
 
 void TraceCsvFile::add(const TraceRow& row) {
+  if (!out_.is_open()) throw std::logic_error(fmt::format("{}: a row after close()", tmp_));
   append_trace_row(buffer_, row);
   if (buffer_.size() >= kFlushBytes) flush();
 }
@@ -288,10 +289,16 @@ void TraceCsvFile::flush() {
   if (!out_) throw std::runtime_error(fmt::format("{}: write failed (disk full?)", tmp_));
 }
 
-void TraceCsvFile::commit() {
+void TraceCsvFile::close() {
+  if (!out_.is_open()) return;
   flush();
   out_.close();
   if (!out_) throw std::runtime_error(fmt::format("{}: write failed (disk full?)", tmp_));
+  std::string().swap(buffer_);
+}
+
+void TraceCsvFile::commit() {
+  close();
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path_, ec.message()));

@@ -126,6 +126,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
     RunOptions o;
     o.record_trace = options.keep_traces;
     o.trace_every = options.trace_every;
+    if (options.trace_sink) o.trace_sink = [&options, k](const TraceRow& r) { options.trace_sink(k, r); };
     o.on_step = [&](const TraceRow& r) {
       own.add(r.t_s, r.v_mps);
       ahead.add(r.t_s, r.v_mps);

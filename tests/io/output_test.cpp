@@ -14,6 +14,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <random>
 #include <sstream>
 #include <string>
@@ -129,10 +131,32 @@ TEST(TraceCsvFile, StreamsTheRowsTheTraceKeepsByteForByteAndLeavesNothingWhenAba
   {
     TraceCsvFile abandoned((dir / "abandoned.csv").string());
     abandoned.add(TraceRow{});
+    TraceCsvFile closed((dir / "closed.csv").string());  // closed, never committed: abandoned too
+    closed.add(TraceRow{});
+    closed.close();
+    EXPECT_THROW(closed.add(TraceRow{}), std::logic_error);
+  }
+  {
+    // Written one after another, closed in turn and committed together (as a string's traces).
+    std::vector<std::unique_ptr<TraceCsvFile>> files;
+    const std::vector<TraceRow> rows(3);
+    for (int k = 0; k < 3; ++k) {
+      if (!files.empty()) files.back()->close();
+      files.push_back(std::make_unique<TraceCsvFile>((dir / fmt::format("car_{}.csv", k)).string()));
+      for (const TraceRow& r : rows) files.back()->add(r);
+    }
+    for (const auto& f : files) f->commit();
+    for (int k = 0; k < 3; ++k) {
+      std::ifstream in(dir / fmt::format("car_{}.csv", k), std::ios::binary);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_EQ(text, trace_csv(rows)) << k;
+      fs::remove(dir / fmt::format("car_{}.csv", k));
+    }
   }
   std::size_t left = 0;
   for (const auto& e : fs::directory_iterator(dir)) left += e.path().filename().string().find(".tmp.") != std::string::npos;
   EXPECT_EQ(left, 0u);
   EXPECT_FALSE(fs::exists(dir / "abandoned.csv"));
+  EXPECT_FALSE(fs::exists(dir / "closed.csv"));
   fs::remove_all(dir);
 }

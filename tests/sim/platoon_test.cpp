@@ -8,9 +8,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "pgaccs/ctrl/car_following.h"
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/output.h"
 #include "test_util.h"
 
 using namespace pgaccs;
@@ -110,6 +112,31 @@ TEST(Platoon, WithoutTracesTheNumbersAreTheSame) {
   EXPECT_EQ(reported, 3u);
   EXPECT_EQ(platoon_csv(with), platoon_csv(without));
   for (const PlatoonCar& c : without.cars) EXPECT_TRUE(c.run.trace.empty());
+}
+
+// Streamed, each car's kept rows come to the sink in order, the rows its trace would keep, and
+// the string's numbers are the same.
+TEST(Platoon, TracesStreamedCarByCarAreTheTracesKept) {
+  const Scenario s = test::shipped("platoon_dip");
+  PlatoonOptions kept;
+  kept.trace_every = 3;
+  const PlatoonResult with = run_platoon(s, {s, s}, kept);
+  PlatoonOptions o;
+  o.keep_traces = false;
+  o.trace_every = 3;
+  std::vector<std::vector<TraceRow>> streamed;
+  o.trace_sink = [&](std::size_t car, const TraceRow& row) {
+    ASSERT_TRUE(car == streamed.size() || car + 1 == streamed.size()) << "cars out of order";
+    if (car == streamed.size()) streamed.emplace_back();
+    streamed[car].push_back(row);
+  };
+  const PlatoonResult without = run_platoon(s, {s, s}, o);
+  EXPECT_EQ(platoon_csv(with), platoon_csv(without));
+  ASSERT_EQ(streamed.size(), with.cars.size());
+  for (std::size_t k = 0; k < streamed.size(); ++k) {
+    EXPECT_TRUE(without.cars[k].run.trace.empty());
+    EXPECT_EQ(trace_csv(streamed[k]), trace_csv(with.cars[k].run.trace)) << "car " << k + 1;
+  }
 }
 
 TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {

@@ -57,6 +57,11 @@ class TraceCsvFile {
   ~TraceCsvFile();
   /// @throws std::runtime_error if the disk refuses the write
   void add(const TraceRow& row);
+  /// Writes what is buffered and closes the temporary (its memory and descriptor freed), still
+  /// uncommitted: many files can be written one after another and committed together.
+  /// @throws std::runtime_error if the file cannot be completed
+  void close();
+  /// Closes (if open) and renames into place.
   /// @throws std::runtime_error if the file cannot be completed or renamed into place
   void commit();
 

@@ -37,6 +37,9 @@ struct PlatoonOptions {
   /// a string holds two speed profiles at a time whatever its length.
   bool keep_traces = true;
   int trace_every = 1;
+  /// Called with each car's kept rows (the cars in order, each car's rows as it runs) instead of
+  /// keeping them in its RunResult: a string's traces streamed to files in bounded memory.
+  std::function<void(std::size_t car, const TraceRow&)> trace_sink;
   /// Called after each car with the cars done and the string's length; null for none.
   std::function<void(std::size_t, std::size_t)> progress;
 };
