@@ -44,18 +44,39 @@ void scan(const Fitness& f, const std::vector<std::vector<double>>& axes, int th
   }
 }
 
+// The coarse grid's axes: the whole box.
+std::vector<std::vector<double>> coarse_axes(const Box& box, const std::vector<double>& coarse_step) {
+  std::vector<std::vector<double>> axes;
+  for (std::size_t d = 0; d < box.dim(); ++d) axes.push_back(axis(box.lower[d], box.upper[d], coarse_step[d]));
+  return axes;
+}
+
+// The fine grid's axes: +-2 coarse steps around `centre`, within the box.
+std::vector<std::vector<double>> fine_axes(const Box& box, const Point& centre, const std::vector<double>& coarse_step,
+                                           const std::vector<double>& fine_step) {
+  std::vector<std::vector<double>> axes;
+  for (std::size_t d = 0; d < box.dim(); ++d) {
+    const double lo = std::max(box.lower[d], centre[d] - 2.0 * coarse_step[d]);
+    const double hi = std::min(box.upper[d], centre[d] + 2.0 * coarse_step[d]);
+    axes.push_back(axis(lo, hi, fine_step[d]));
+  }
+  return axes;
+}
+
+std::size_t points(const std::vector<std::vector<double>>& axes) {
+  std::size_t n = 1;
+  for (const auto& a : axes) n *= a.size();
+  return n;
+}
+
 }  // namespace
 
 std::size_t planned_grid_evaluations(const Box& box, const std::vector<double>& coarse_step,
                                      const std::vector<double>& fine_step) {
-  std::size_t coarse = 1, fine = 1;
-  for (std::size_t d = 0; d < box.dim(); ++d) {
-    coarse *= axis(box.lower[d], box.upper[d], coarse_step[d]).size();
-    // +-2 coarse steps around an interior best; at the box's edge the fine grid is smaller.
-    const double half = std::min(2.0 * coarse_step[d], 0.5 * (box.upper[d] - box.lower[d]));
-    fine *= axis(0.0, 2.0 * half, fine_step[d]).size();
-  }
-  return coarse + fine;
+  // The fine grid as around the box's middle: whole, unless the best lies nearer an edge.
+  Point middle(box.dim());
+  for (std::size_t d = 0; d < box.dim(); ++d) middle[d] = 0.5 * (box.lower[d] + box.upper[d]);
+  return points(coarse_axes(box, coarse_step)) + points(fine_axes(box, middle, coarse_step, fine_step));
 }
 
 GridResult grid_search(const Fitness& f, const Box& box, const std::vector<double>& coarse_step,
@@ -63,16 +84,8 @@ GridResult grid_search(const Fitness& f, const Box& box, const std::vector<doubl
   GridResult r;
   r.coarse_step = coarse_step;
   r.fine_step = fine_step;
-  std::vector<std::vector<double>> coarse, fine;
-  for (std::size_t d = 0; d < box.dim(); ++d) coarse.push_back(axis(box.lower[d], box.upper[d], coarse_step[d]));
-  scan(f, coarse, threads, r);
-  const Point centre = r.best_point;
-  for (std::size_t d = 0; d < box.dim(); ++d) {
-    const double lo = std::max(box.lower[d], centre[d] - 2.0 * coarse_step[d]);
-    const double hi = std::min(box.upper[d], centre[d] + 2.0 * coarse_step[d]);
-    fine.push_back(axis(lo, hi, fine_step[d]));
-  }
-  scan(f, fine, threads, r);
+  scan(f, coarse_axes(box, coarse_step), threads, r);
+  scan(f, fine_axes(box, r.best_point, coarse_step, fine_step), threads, r);
   return r;
 }
 
