@@ -250,16 +250,11 @@ void append_trace_row(std::string& out, const TraceRow& r) {
 
 }  // namespace
 
-std::string trace_csv(const std::vector<TraceRow>& trace, int every) {
+std::string trace_csv(const std::vector<TraceRow>& trace) {
   std::string out;
-  every = std::max(1, every);
-  out.reserve(64 + trace.size() / static_cast<std::size_t>(every) * 380);
+  out.reserve(64 + trace.size() * 380);
   out += kTraceHeader;
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    // Every n-th row, and always the last.
-    if (i % static_cast<std::size_t>(every) != 0 && i + 1 != trace.size()) continue;
-    append_trace_row(out, trace[i]);
-  }
+  for (const TraceRow& row : trace) append_trace_row(out, row);
   return out;
 }
 

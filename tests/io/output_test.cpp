@@ -80,23 +80,34 @@ TEST(TraceCsv, FixedNumbersAreFmtsToTheLastCharacterOverAPopulation) {
   EXPECT_EQ(fixed(std::numeric_limits<double>::quiet_NaN(), 6), fmt::format("{:.6f}", std::numeric_limits<double>::quiet_NaN()));
 }
 
-TEST(TraceCsv, EveryRowHasTheHeadersColumnsAndEveryNthRowAndTheLastAreKept) {
-  std::vector<TraceRow> trace(8);
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    trace[i].t_s = 0.01 * static_cast<double>(i + 1);
-    trace[i].gear = 2;
-    trace[i].needed_decel_mps2 = 1e9;  // the sentinel the trace writes for "none"
-    trace[i].accel_min_mps2 = -1e9;
+TEST(TraceCsv, EveryRowHasTheHeadersColumnsAndEveryNthStepAndTheLastAreKept) {
+  // Which steps a trace keeps is one rule, RunOptions::trace_every's, applied as the run goes:
+  // steps n, 2n, ... and the last (the rows `run --trace-every n` writes).
+  Scenario s = test::shipped("a2_cut_in");
+  const auto steps = static_cast<std::size_t>(simulate(s, RunOptions::summary_only()).summary.steps);
+  std::size_t n = 3;
+  while (steps % n == 0) ++n;  // a last step that is not an n-th one, so that keeping it shows
+  RunOptions o;
+  o.trace_every = static_cast<int>(n);
+  const RunResult r = simulate(s, o);
+  ASSERT_EQ(r.trace.size(), steps / n + 1);
+  for (std::size_t i = 0; i + 1 < r.trace.size(); ++i) {
+    EXPECT_NEAR(r.trace[i].t_s, static_cast<double>(n * (i + 1)) * s.dt_s, 1e-9) << i;
   }
-  const std::string csv = trace_csv(trace, 3);
+  EXPECT_DOUBLE_EQ(r.trace.back().t_s, r.summary.duration_s);
+
+  std::vector<TraceRow> trace = r.trace;
+  trace.front().needed_decel_mps2 = 1e9;  // the sentinels the trace writes for "none"
+  trace.front().accel_min_mps2 = -1e9;
+  const std::string csv = trace_csv(trace);
   ASSERT_EQ(csv.back(), '\n');
   std::vector<std::string> lines;
   std::istringstream in(csv);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
-  ASSERT_EQ(lines.size(), 1u + 4u);  // the header, rows 0, 3 and 6, and the last (7)
+  ASSERT_EQ(lines.size(), 1 + trace.size());  // the header and a line for each kept row
   auto columns = [](const std::string& line) { return 1 + std::count(line.begin(), line.end(), ','); };
   for (const std::string& l : lines) EXPECT_EQ(columns(l), columns(lines.front())) << l;
-  EXPECT_EQ(lines[1].substr(0, 9), "0.010000,");
+  EXPECT_EQ(lines[1].substr(0, lines[1].find(',')), fmt::format("{:.6f}", trace.front().t_s));
   EXPECT_NE(lines[1].find(",1000000000.000000,-1000000000.000,"), std::string::npos) << lines[1];
 }
 

@@ -42,8 +42,9 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// what is not a finite number).
 void append_fixed(std::string& out, double v, int decimals);
 
-/// The CSV header and rows (columns documented in docs/outputs.md): every n-th row and the last.
-[[nodiscard]] std::string trace_csv(const std::vector<TraceRow>& trace, int every = 1);
+/// The CSV header and a row for each of `trace` (columns documented in docs/outputs.md). Which steps
+/// a trace keeps is RunOptions::trace_every's one rule, applied as it runs.
+[[nodiscard]] std::string trace_csv(const std::vector<TraceRow>& trace);
 
 /// The same CSV written as the rows come, in bounded memory (a run's trace need not fit in it):
 /// into a temporary beside `path`, renamed into place by commit(); abandoned (an exception, no
