@@ -18,6 +18,17 @@ namespace pgaccs {
   return y[k - 1] + f * (y[k] - y[k - 1]);
 }
 
+/// Inside one cell of a table, [x_lo, x_hi) with values y_lo, y_hi: how far v is along it, and the
+/// value there. T: double, or lanes (pgaccs/lanes.h), each with its own cell.
+template <class T>
+[[nodiscard]] inline T cell_fraction(T v, T x_lo, T x_hi) noexcept {
+  return (v - x_lo) / (x_hi - x_lo);
+}
+template <class T>
+[[nodiscard]] inline T cell_value(T y_lo, T y_hi, T f) noexcept {
+  return y_lo + f * (y_hi - y_lo);
+}
+
 /// Where v falls on ascending x: k, the first point after v (as std::upper_bound), and f, the
 /// fraction of the way from x[k-1] to x[k] (0 outside the table: the end value holds there).
 struct TablePosition {
@@ -27,7 +38,7 @@ struct TablePosition {
   [[nodiscard]] double of(const std::vector<double>& y) const noexcept {
     if (k == 0) return y.front();
     if (k == y.size()) return y.back();
-    return y[k - 1] + f * (y[k] - y[k - 1]);
+    return cell_value(y[k - 1], y[k], f);
   }
 };
 
@@ -39,7 +50,7 @@ struct TablePosition {
   while (k > 0 && x[k - 1] > v) --k;
   while (k < n && x[k] <= v) ++k;
   if (k == 0 || k == n) return {k, 0.0};
-  return {k, (v - x[k - 1]) / (x[k] - x[k - 1])};
+  return {k, cell_fraction(v, x[k - 1], x[k])};
 }
 
 

@@ -73,8 +73,7 @@ BatteryPoint point_at(const BatteryParams& p, double soc) {
 }  // namespace
 
 double max_discharge_power_W(const BatteryParams& p, const BatteryPoint& at) noexcept {
-  if (at.soc <= 0.0) return 0.0;
-  return std::min(at.ocv_V * at.ocv_V / (4.0 * at.discharge_resistance_ohm), p.discharge_power_max_W);
+  return max_discharge_power_of(p, at);
 }
 
 double max_discharge_power_W(const BatteryParams& p, double soc) noexcept {
@@ -92,35 +91,7 @@ BatteryStep step_battery(const BatteryParams& p, double power_request_W, double 
 
 BatteryStep step_battery(const BatteryParams& p, const BatteryPoint& at, double power_request_W, double dt_s,
                          BatteryState& x) noexcept {
-  BatteryStep s;
-  const bool charging = power_request_W < 0.0;
-  double power = power_request_W;
-  if (charging) {
-    const double limit = max_charge_power_W(p, x.soc);
-    if (-power > limit) {
-      power = -limit;
-      s.power_limited = true;
-    }
-  } else {
-    const double limit = max_discharge_power_W(p, at);
-    if (power > limit) {
-      power = limit;
-      s.power_limited = true;
-    }
-  }
-  s.ocv_V = at.ocv_V;
-  s.resistance_ohm = charging ? at.charge_resistance_ohm : at.discharge_resistance_ohm;
-  const double voc = s.ocv_V, r = s.resistance_ohm;
-  // Eq. 2 in the form that stays accurate when 4 P R << V_oc^2 (no cancellation):
-  // I = 2 P / (V_oc + sqrt(V_oc^2 - 4 P R)). The limit above keeps the root real.
-  const double disc = std::max(0.0, voc * voc - 4.0 * power * r);
-  s.current_A = 2.0 * power / (voc + std::sqrt(disc));
-  s.power_W = power;
-  s.loss_W = s.current_A * s.current_A * r;
-  s.terminal_V = voc - s.current_A * r;
-  const double capacity_C = p.capacity_Ah * kSecondsPerHour;
-  x.soc = std::clamp(x.soc - s.current_A * dt_s / capacity_C, 0.0, 1.0);
-  return s;
+  return battery_step_of(p, at, power_request_W, dt_s, x.soc);
 }
 
 }  // namespace pgaccs

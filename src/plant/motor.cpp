@@ -23,6 +23,13 @@ bool evenly_spaced(const std::vector<double>& g) {
 // to the grid.
 void LossMap::locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i,
                      double& f) noexcept {
+  if (uniform) {
+    double k = 0.0;
+    locate_even(a, x, k, f);
+    // k is a whole number in [0, last cell]: signed conversions are one instruction.
+    i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(k));
+    return;
+  }
   const std::size_t last = a.last_cell;
   if (x <= a.front) {
     i = 0;
@@ -34,17 +41,8 @@ void LossMap::locate(const std::vector<double>& g, const Axis& a, bool uniform, 
     f = 1.0;
     return;
   }
-  if (uniform) {
-    const double u = (x - a.front) * a.step_inv;  // no division on the regular grid
-    // u > 0 here: signed conversions are one instruction each way, unsigned ones branchy sequences.
-    const auto k = std::min(static_cast<std::ptrdiff_t>(u), static_cast<std::ptrdiff_t>(last));
-    i = static_cast<std::size_t>(k);
-    f = u - static_cast<double>(k);
-    return;
-  } else {
-    i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
-    i = std::min(i, last);
-  }
+  i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
+  i = std::min(i, last);
   f = (x - g[i]) / (g[i + 1] - g[i]);
 }
 
@@ -136,16 +134,7 @@ SpinLossCurve SpinLossCurve::tabulated(double speed_max_radps, const std::functi
   return SpinLossCurve(speed_max_radps, std::move(loss));
 }
 
-double SpinLossCurve::loss_W(double speed_radps) const noexcept {
-  if (loss_.empty()) return 0.0;
-  const double u = std::max(0.0, speed_radps) * step_inv_;
-  const std::size_t last = loss_.size() - 1;
-  if (u >= static_cast<double>(last)) return loss_.back();
-  const auto k = static_cast<std::ptrdiff_t>(u);  // u >= 0: signed conversions are one instruction
-  const auto i = static_cast<std::size_t>(k);
-  const double f = u - static_cast<double>(k);
-  return loss_[i] + f * (loss_[i + 1] - loss_[i]);
-}
+double SpinLossCurve::loss_W(double speed_radps) const noexcept { return loss<double>(speed_radps); }
 
 void rebuild_loss_map(MotorParams& p) {
   if (p.loss_kind == LossModelKind::LarminieLowry) {
@@ -182,6 +171,7 @@ void build_spin_losses(MotorParams& p) {
 }
 
 double LossMap::loss_W(double torque_Nm, double speed_radps) const noexcept {
+  if (uniform_) return loss_even<double>(torque_Nm, speed_radps);
   std::size_t i = 0, j = 0;
   double ft = 0.0, fw = 0.0;
   locate(torque_, torque_axis_, uniform_, torque_Nm, i, ft);
@@ -189,34 +179,17 @@ double LossMap::loss_W(double torque_Nm, double speed_radps) const noexcept {
   const std::size_t n = speed_.size();
   const double* row0 = &loss_[i * n + j];
   const double* row1 = row0 + n;
-  const double lo = row0[0] + fw * (row0[1] - row0[0]);
-  const double hi = row1[0] + fw * (row1[1] - row1[0]);
-  return lo + ft * (hi - lo);
+  return blend(row0[0], row0[1], row1[0], row1[1], ft, fw);
 }
 
-double torque_limit_Nm(const MotorParams& p, double speed_radps) noexcept {
-  const double w = std::abs(speed_radps);
-  if (w > p.speed_max_radps) return 0.0;
-  if (w * p.torque_max_Nm <= p.power_max_W) return p.torque_max_Nm;
-  return p.power_max_W / w;
-}
+double torque_limit_Nm(const MotorParams& p, double speed_radps) noexcept { return torque_limit_of(p, speed_radps); }
 
 double electrical_power_W(const MotorParams& p, double torque_Nm, double speed_radps) noexcept {
-  if (torque_Nm == 0.0 && !p.inverter_on_at_zero_torque) return 0.0;
-  double loss = p.losses.loss_W(torque_Nm, speed_radps);
-  // The road load already charged the car with the drag these losses contain.
-  if (p.spin_drag_in_road_load) loss = std::max(0.0, loss - p.spin_losses.loss_W(speed_radps));
-  return torque_Nm * speed_radps + loss;
+  return electrical_power_of(p, torque_Nm, speed_radps);
 }
 
 double spin_drag_torque_Nm(const MotorParams& p, double speed_radps) noexcept {
-  const bool drags = p.drag_with_inverter_off == ZeroTorqueDrag::SpinLosses;
-  if (drags == p.spin_drag_in_road_load) return 0.0;  // the road load holds exactly what the machine does
-  const double w = std::abs(speed_radps);
-  if (w < 1e-6) return 0.0;
-  const double drag_Nm = std::min(p.torque_max_Nm, p.spin_losses.loss_W(w) / w);
-  // A drive unit that does not drag, on a coast-down road load that holds its drag: the credit.
-  return drags ? -drag_Nm : drag_Nm;
+  return spin_drag_torque_of(p, speed_radps);
 }
 
 double efficiency(const MotorParams& p, double torque_Nm, double speed_radps) noexcept {

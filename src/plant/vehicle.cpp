@@ -21,9 +21,9 @@ VehicleBodyStep step_body(const VehicleBodyParams& p, const RoadLoad& load, doub
   s.hydraulic_N = hydraulic_force_N;
   s.wheel_N = wheel_force_N;
 
-  double net_N = wheel_force_N - load.total_N() - hydraulic_force_N;
+  const double net_N = wheel_force_N - load.total_N() - hydraulic_force_N;
   const double v0 = x.v_mps;
-  double v1 = v0 + net_N / me * dt_s;
+  double v1 = speed_after_step_mps(p, v0, load, wheel_force_N, hydraulic_force_N, dt_s);
   // Below this the step ends at rest: round-off must not leave 1e-16 m/s that keeps the car
   // "moving" (model spec §3.7).
   constexpr double kRestSpeed_mps = 1e-9;
@@ -50,8 +50,9 @@ VehicleBodyStep step_body(const VehicleBodyParams& p, const RoadLoad& load, doub
     v1 = 0.0;
     s.stopped = true;
   }
-  s.accel_mps2 = (v1 - v0) / dt_s;
-  s.distance_m = 0.5 * (v0 + v1) * dt_s;
+  const BodyMotionOf<double> m = body_motion(v0, v1, dt_s);
+  s.accel_mps2 = m.accel_mps2;
+  s.distance_m = m.distance_m;
   x.x_m += s.distance_m;
   x.v_mps = v1;
   return s;

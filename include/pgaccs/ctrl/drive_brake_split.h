@@ -18,19 +18,37 @@ struct DriveBrakeParams {
 };
 
 /// a_s = -(F_roll + F_aero + F_grade) / M (or / M_e), eq. 19.
-[[nodiscard]] double slide_accel_mps2(const DriveBrakeParams& p, const VehicleBodyParams& body,
-                                      const RoadLoad& load) noexcept;
+/// Eq. 19: the deceleration of a car left to slide. T: double, or a batch of lanes.
+template <class T>
+[[nodiscard]] inline T slide_accel_mps2(const DriveBrakeParams& p, const VehicleBodyParams& body,
+                                        const RoadLoadOf<T>& load) noexcept {
+  const double mass = p.slide_uses_equivalent_mass ? body.equivalent_mass_kg() : body.mass_kg;
+  return -load.total_N() / mass;
+}
 
-/// Eq. 20: drive if a_des > a_s + a_0, brake if a_des < a_s - a_0, else slide.
+/// Eq. 20's two thresholds: drive above the slide's deceleration plus a_0, brake below it less a_0.
+template <class T>
+[[nodiscard]] inline MaskOf<T> drives(const DriveBrakeParams& p, T accel_cmd_mps2, T slide_accel_mps2) noexcept {
+  return accel_cmd_mps2 > slide_accel_mps2 + p.buffer_mps2;
+}
+template <class T>
+[[nodiscard]] inline MaskOf<T> brakes(const DriveBrakeParams& p, T accel_cmd_mps2, T slide_accel_mps2) noexcept {
+  return accel_cmd_mps2 < slide_accel_mps2 - p.buffer_mps2;
+}
+
 [[nodiscard]] LongitudinalAction decide_action(const DriveBrakeParams& p, double accel_cmd_mps2,
                                                double slide_accel_mps2) noexcept;
 
-/// Eq. 5: F_dri = F_roll + F_aero + F_grade + M_e a_des.
-[[nodiscard]] double drive_force_N(const VehicleBodyParams& body, const RoadLoad& load,
-                                   double accel_cmd_mps2) noexcept;
+template <class T>
+[[nodiscard]] inline T drive_force_N(const VehicleBodyParams& body, const RoadLoadOf<T>& load,
+                                     T accel_cmd_mps2) noexcept {
+  return load.total_N() + body.equivalent_mass_kg() * accel_cmd_mps2;
+}
 
-/// Eq. 9: F_brk = M_e a_dd - F_roll - F_aero - F_grade, a_dd = -a_des > 0; never negative.
-[[nodiscard]] double brake_force_N(const VehicleBodyParams& body, const RoadLoad& load,
-                                   double accel_cmd_mps2) noexcept;
+template <class T>
+[[nodiscard]] inline T brake_force_N(const VehicleBodyParams& body, const RoadLoadOf<T>& load,
+                                     T accel_cmd_mps2) noexcept {
+  return lane_max(T(0.0), T(-body.equivalent_mass_kg() * accel_cmd_mps2 - load.total_N()));
+}
 
 }  // namespace pgaccs

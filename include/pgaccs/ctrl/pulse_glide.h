@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "pgaccs/lanes.h"
 #include "pgaccs/scenario/speed_profile.h"
 
 namespace pgaccs {
@@ -29,6 +30,23 @@ struct PulseGlideState {
 /// pulsing unless v is already at the top.
 void engage_pulse_glide(const PulseGlideParams& p, double base_speed_mps, double v_mps,
                         PulseGlideState& x) noexcept;
+
+/// Inside a phase the reference moves at the phase's slope: v1 = v0 + a dt, with a = a_x1 while
+/// pulsing and a_x2 while gliding. `phase_ends`: v1 reaches the band's far edge inside the step
+/// (step_pulse_glide then hands the rest of the step to the next phase). T: double, or lanes.
+template <class T>
+struct PulseGlideAdvanceOf {
+  T v1_mps;
+  MaskOf<T> phase_ends;
+};
+template <class T>
+[[nodiscard]] inline PulseGlideAdvanceOf<T> pulse_glide_advance(MaskOf<T> pulsing, T pulse_accel_mps2,
+                                                                T glide_accel_mps2, T top_mps, T bottom_mps,
+                                                                T v0_mps, double dt_s) noexcept {
+  const T v_pulse = v0_mps + pulse_accel_mps2 * dt_s;
+  const T v_glide = v0_mps + glide_accel_mps2 * dt_s;
+  return {lane_select(pulsing, v_pulse, v_glide), (pulsing && v_pulse >= top_mps) || (!pulsing && v_glide <= bottom_mps)};
+}
 
 /// Reference for this step (speed now, slope over the step) and advance by dt.
 [[nodiscard]] SpeedSample step_pulse_glide(const PulseGlideParams& p, double base_speed_mps,

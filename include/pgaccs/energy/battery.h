@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "pgaccs/lanes.h"
+#include "pgaccs/units.h"
+
 namespace pgaccs {
 
 struct CellData;
@@ -50,12 +53,14 @@ struct BatteryState {
 };
 
 /// The curves at one SOC, read once per step.
-struct BatteryPoint {
-  double soc = 0.0;
-  double ocv_V = 0.0;
-  double discharge_resistance_ohm = 0.0;
-  double charge_resistance_ohm = 0.0;
+template <class T>
+struct BatteryPointOf {
+  T soc = T(0.0);
+  T ocv_V = T(0.0);
+  T discharge_resistance_ohm = T(0.0);
+  T charge_resistance_ohm = T(0.0);
 };
+using BatteryPoint = BatteryPointOf<double>;
 
 /// The point at the state's SOC (found from the state's cursor: O(1) while SOC creeps).
 [[nodiscard]] BatteryPoint battery_point(const BatteryParams& p, BatteryState& x) noexcept;
@@ -70,15 +75,53 @@ struct BatteryPoint {
 /// Terminal power the pack can accept now (> 0), 0 when full.
 [[nodiscard]] double max_charge_power_W(const BatteryParams& p, double soc) noexcept;
 
-struct BatteryStep {
-  double current_A = 0.0;         ///< > 0 discharging
-  double ocv_V = 0.0;
-  double resistance_ohm = 0.0;
-  double terminal_V = 0.0;
-  double power_W = 0.0;           ///< terminal power actually exchanged (> 0 out of the pack)
-  double loss_W = 0.0;            ///< I^2 R
-  bool power_limited = false;     ///< the request exceeded what the pack can give or take
+template <class T>
+struct BatteryStepOf {
+  T current_A = T(0.0);         ///< > 0 discharging
+  T ocv_V = T(0.0);
+  T resistance_ohm = T(0.0);
+  T terminal_V = T(0.0);
+  T power_W = T(0.0);           ///< terminal power actually exchanged (> 0 out of the pack)
+  T loss_W = T(0.0);            ///< I^2 R
+  MaskOf<T> power_limited = MaskOf<T>(false);  ///< the request exceeded what the pack can give or take
 };
+using BatteryStep = BatteryStepOf<double>;
+
+// ---- Over T: double for one car, lanes for many (pgaccs/lanes.h). ----
+
+template <class T>
+[[nodiscard]] T max_discharge_power_of(const BatteryParams& p, const BatteryPointOf<T>& at) noexcept {
+  return lane_select(at.soc <= 0.0, T(0.0),
+                     lane_min(at.ocv_V * at.ocv_V / (4.0 * at.discharge_resistance_ohm), T(p.discharge_power_max_W)));
+}
+
+/// One step of the OCV-R pack from the point at its SOC; soc is the state, moved on.
+template <class T>
+[[nodiscard]] BatteryStepOf<T> battery_step_of(const BatteryParams& p, const BatteryPointOf<T>& at, T power_request_W,
+                                               double dt_s, T& soc) noexcept {
+  BatteryStepOf<T> s;
+  const MaskOf<T> charging = power_request_W < 0.0;
+  const T charge_limit = lane_select(soc >= 1.0, T(0.0), T(p.charge_power_max_W));
+  const T discharge_limit = max_discharge_power_of(p, at);
+  const MaskOf<T> over_charge = -power_request_W > charge_limit;
+  const MaskOf<T> over_discharge = power_request_W > discharge_limit;
+  const T power = lane_select(charging, lane_select(over_charge, T(-charge_limit), power_request_W),
+                              lane_select(over_discharge, discharge_limit, power_request_W));
+  s.power_limited = (charging && over_charge) || (!charging && over_discharge);
+  s.ocv_V = at.ocv_V;
+  s.resistance_ohm = lane_select(charging, at.charge_resistance_ohm, at.discharge_resistance_ohm);
+  const T voc = s.ocv_V, r = s.resistance_ohm;
+  // Eq. 2 in the form that stays accurate when 4 P R << V_oc^2 (no cancellation):
+  // I = 2 P / (V_oc + sqrt(V_oc^2 - 4 P R)). The limit above keeps the root real.
+  const T disc = lane_max(T(0.0), voc * voc - 4.0 * power * r);
+  s.current_A = 2.0 * power / (voc + lane_sqrt(disc));
+  s.power_W = power;
+  s.loss_W = s.current_A * s.current_A * r;
+  s.terminal_V = voc - s.current_A * r;
+  const double capacity_C = p.capacity_Ah * kSecondsPerHour;
+  soc = lane_clamp(soc - s.current_A * dt_s / capacity_C, T(0.0), T(1.0));
+  return s;
+}
 
 /// Exchanges `power_request_W` at the terminals for dt (limited to what the pack can do; never
 /// NaN) and integrates SOC by coulomb counting, clamped to [0, 1].

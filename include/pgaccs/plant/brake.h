@@ -4,6 +4,7 @@
 /// demand F_brk comes from the controller; this block decides how much the motor takes.
 
 #include <cstdint>
+#include <type_traits>
 
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/plant/gearbox.h"
@@ -38,14 +39,61 @@ struct BrakeInput {
   double accessory_W = 0.0;  ///< drawn meanwhile: regen may feed it beyond the pack's charge limit
 };
 
-struct BrakeSplit {
-  double motor_torque_Nm = 0.0;     ///< <= 0
-  double regen_force_N = 0.0;       ///< wheel force the motor brakes, >= 0
-  double hydraulic_force_N = 0.0;   ///< >= 0
-  double pressure_MPa = 0.0;        ///< p = T_hb / C_brk
-  bool hydraulic_saturated = false;  ///< demand above the pressure limit: not all of it applied
-  bool regen_power_limited = false;  ///< the battery's charge limit cut regen
+template <class T>
+struct BrakeSplitOf {
+  T motor_torque_Nm = T(0.0);     ///< <= 0
+  T regen_force_N = T(0.0);       ///< wheel force the motor brakes, >= 0
+  T hydraulic_force_N = T(0.0);   ///< >= 0
+  T pressure_MPa = T(0.0);        ///< p = T_hb / C_brk
+  MaskOf<T> hydraulic_saturated = MaskOf<T>(false);  ///< demand above the pressure limit: not all of it applied
+  MaskOf<T> regen_power_limited = MaskOf<T>(false);  ///< the battery's charge limit cut regen
 };
+using BrakeSplit = BrakeSplitOf<double>;
+
+template <class T>
+[[nodiscard]] inline T brake_pressure_of(const BrakeParams& p, T force_N, double wheel_radius_m) noexcept {
+  return force_N * wheel_radius_m / p.torque_per_pressure_NmpMPa;
+}
+
+/// The split over T (double for one car, lanes for many), for a gear given by its overall ratio and
+/// efficiency. Where the pack's charge limit cuts regen, `cut(torque, omega, limit_W)` gives the
+/// torque that meets it (torque_for_power_Nm's bisection for one car; lanes hand such a step to
+/// the car's own Simulator).
+template <class T, class Cut>
+[[nodiscard]] BrakeSplitOf<T> split_brake_of(const BrakeParams& p, const MotorParams& motor, T overall_ratio,
+                                             T efficiency, const BatteryParams& battery, T brake_force_N, T v_mps,
+                                             double wheel_radius_m, T soc, double accessory_W, Cut cut) noexcept {
+  BrakeSplitOf<T> s;
+  const T demand_N = lane_max(T(0.0), brake_force_N);
+  if (p.strategy == BrakeStrategy::RegenFirst) {
+    const MaskOf<T> regen = demand_N > 0.0;
+    const T w = motor_speed_radps(v_mps, overall_ratio, wheel_radius_m);
+    const T fade = lane_select(v_mps <= p.regen_fade_end_mps, T(0.0),
+                               lane_select(v_mps < p.regen_fade_start_mps,
+                                           (v_mps - p.regen_fade_end_mps) / (p.regen_fade_start_mps - p.regen_fade_end_mps),
+                                           T(1.0)));
+    const T torque_cap = fade * torque_limit_of(motor, w);
+    const T wanted_Nm = motor_torque_for_wheel_Nm(T(-demand_N * wheel_radius_m), overall_ratio, efficiency);
+    T torque = lane_max(wanted_Nm, T(-torque_cap));
+    const T charge_limit_W = lane_select(soc >= 1.0, T(0.0), T(battery.charge_power_max_W)) + accessory_W;
+    const MaskOf<T> cut_here = regen && torque < 0.0 && electrical_power_of(motor, torque, w) < -charge_limit_W;
+    if constexpr (std::is_same_v<T, double>) {
+      if (cut_here) torque = cut(torque, w, -charge_limit_W);
+    }
+    s.regen_power_limited = cut_here;
+    if (p.regen_only_when_net_charge) {
+      torque = lane_select(torque < 0.0 && electrical_power_of(motor, torque, w) >= 0.0, T(0.0), torque);
+    }
+    s.motor_torque_Nm = lane_select(regen, torque, T(0.0));
+    s.regen_force_N = lane_select(regen, T(-wheel_torque_Nm(torque, overall_ratio, efficiency) / wheel_radius_m), T(0.0));
+  }
+  const T friction_N = lane_max(T(0.0), demand_N - s.regen_force_N);
+  const double friction_max_N = p.pressure_max_MPa * p.torque_per_pressure_NmpMPa / wheel_radius_m;
+  s.hydraulic_saturated = friction_N > friction_max_N;
+  s.hydraulic_force_N = lane_min(friction_N, T(friction_max_N));
+  s.pressure_MPa = brake_pressure_of(p, s.hydraulic_force_N, wheel_radius_m);
+  return s;
+}
 
 [[nodiscard]] BrakeSplit split_brake(const BrakeParams& p, const MotorParams& motor,
                                      const GearboxParams& gearbox, const BatteryParams& battery,

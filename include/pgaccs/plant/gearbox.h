@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "pgaccs/lanes.h"
+
 namespace pgaccs {
 
 struct GearboxParams {
@@ -31,5 +33,22 @@ struct GearboxParams {
 /// Inverse of wheel_torque_Nm: the motor torque that gives this wheel torque.
 [[nodiscard]] double motor_torque_for_wheel_Nm(const GearboxParams& p, int gear,
                                                double wheel_torque_Nm) noexcept;
+
+/// The same three relations for a gear given by its overall ratio i = i_g i_f and efficiency eta
+/// (what a batch of cars, each in its own gear, holds per lane). T: double, or lanes.
+template <class T>
+[[nodiscard]] inline T motor_speed_radps(T v_mps, T overall_ratio, double wheel_radius_m) noexcept {
+  return v_mps * overall_ratio / wheel_radius_m;
+}
+template <class T>
+[[nodiscard]] inline T wheel_torque_Nm(T motor_torque_Nm, T overall_ratio, T efficiency) noexcept {
+  return lane_select(motor_torque_Nm >= 0.0, motor_torque_Nm * overall_ratio * efficiency,
+                     motor_torque_Nm * overall_ratio / efficiency);
+}
+template <class T>
+[[nodiscard]] inline T motor_torque_for_wheel_Nm(T wheel_torque_Nm, T overall_ratio, T efficiency) noexcept {
+  return lane_select(wheel_torque_Nm >= 0.0, wheel_torque_Nm / (overall_ratio * efficiency),
+                     wheel_torque_Nm * efficiency / overall_ratio);
+}
 
 }  // namespace pgaccs

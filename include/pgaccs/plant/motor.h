@@ -12,8 +12,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <type_traits>
 #include <vector>
 
+#include "pgaccs/lanes.h"
 #include "pgaccs/units.h"
 
 namespace pgaccs {
@@ -113,6 +115,11 @@ class LossMap {
                                                int torque_points = 121, int speed_points = 101);
 
   [[nodiscard]] double loss_W(double torque_Nm, double speed_radps) const noexcept;
+  /// loss_W for T = double (any grid) or for lanes (evenly spaced grids only: uniform()).
+  template <class T>
+  [[nodiscard]] T loss(T torque_Nm, T speed_radps) const noexcept;
+  /// Both grids evenly spaced: a cell is found by one multiplication, in any number of lanes.
+  [[nodiscard]] bool uniform() const noexcept { return uniform_; }
 
   [[nodiscard]] const std::vector<double>& torque_grid_Nm() const noexcept { return torque_; }
   [[nodiscard]] const std::vector<double>& speed_grid_radps() const noexcept { return speed_; }
@@ -127,6 +134,19 @@ class LossMap {
     std::size_t last_cell = 0;
   };
   static void locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i, double& f) noexcept;
+  // The cell (as a whole number) and the fraction on an evenly spaced axis, clamped to it.
+  template <class T>
+  static void locate_even(const Axis& a, T x, T& i, T& f) noexcept;
+  template <class T>
+  [[nodiscard]] T loss_even(T torque_Nm, T speed_radps) const noexcept;
+  // Bilinear between the cell's four corners.
+  template <class T>
+  [[nodiscard]] static T blend(T l00, T l01, T l10, T l11, T f_torque, T f_speed) noexcept {
+    const T lo = l00 + f_speed * (l01 - l00);
+    const T hi = l10 + f_speed * (l11 - l10);
+    return lo + f_torque * (hi - lo);
+  }
+  friend class LossMapTestAccess;
   std::vector<double> torque_, speed_, loss_;
   bool uniform_ = false;  // both grids evenly spaced: O(1) cell lookup
   Axis torque_axis_, speed_axis_;
@@ -140,6 +160,9 @@ class SpinLossCurve {
   /// loss_W(omega) on the even grid every spin-loss curve uses (101 points over [0, omega_max]).
   [[nodiscard]] static SpinLossCurve tabulated(double speed_max_radps, const std::function<double(double)>& loss_W);
   [[nodiscard]] double loss_W(double speed_radps) const noexcept;
+  /// loss_W for T = double or for lanes.
+  template <class T>
+  [[nodiscard]] T loss(T speed_radps) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return loss_.empty(); }
   [[nodiscard]] const std::vector<double>& table_W() const noexcept { return loss_; }
 
@@ -210,5 +233,79 @@ void build_spin_losses(MotorParams& p);
 /// the loss map is continuous). Used to respect the battery's power limits.
 [[nodiscard]] double torque_for_power_Nm(const MotorParams& p, double torque_Nm,
                                          double speed_radps, double power_W) noexcept;
+
+// ---- The blocks above over T: double for one car, lanes for many (pgaccs/lanes.h). ----
+
+template <class T>
+void LossMap::locate_even(const Axis& a, T x, T& i, T& f) noexcept {
+  const T last(static_cast<double>(a.last_cell));
+  const T u = (x - a.front) * a.step_inv;  // no division on the regular grid
+  const T k = LaneOps<T>::trunc(lane_clamp(u, T(0.0), last));
+  const MaskOf<T> below = x <= a.front, above = x >= a.back;
+  i = lane_select(below, T(0.0), lane_select(above, last, k));
+  f = lane_select(below, T(0.0), lane_select(above, T(1.0), u - k));
+}
+
+template <class T>
+T LossMap::loss_even(T torque_Nm, T speed_radps) const noexcept {
+  T i, ft, j, fw;
+  locate_even(torque_axis_, torque_Nm, i, ft);
+  locate_even(speed_axis_, speed_radps, j, fw);
+  const double n = static_cast<double>(speed_.size());
+  const T at = i * n + j;
+  const double* l = loss_.data();
+  return blend(LaneOps<T>::gather(l, at), LaneOps<T>::gather(l, at + 1.0), LaneOps<T>::gather(l, at + n),
+               LaneOps<T>::gather(l, at + (n + 1.0)), ft, fw);
+}
+
+template <class T>
+T LossMap::loss(T torque_Nm, T speed_radps) const noexcept {
+  if constexpr (std::is_same_v<T, double>) {
+    return loss_W(torque_Nm, speed_radps);
+  } else {
+    return loss_even(torque_Nm, speed_radps);
+  }
+}
+
+template <class T>
+T SpinLossCurve::loss(T speed_radps) const noexcept {
+  if (loss_.empty()) return T(0.0);
+  const double last = static_cast<double>(loss_.size() - 1);
+  const T u = lane_max(T(0.0), speed_radps) * step_inv_;
+  // Below the last point: the cell u falls in (whose far end is at most the last point).
+  const T k = LaneOps<T>::trunc(lane_min(u, T(last - 1.0)));
+  const T f = u - k;
+  const double* l = loss_.data();
+  const T lo = LaneOps<T>::gather(l, k);
+  const T inside = lo + f * (LaneOps<T>::gather(l, k + 1.0) - lo);
+  return lane_select(u >= last, T(loss_.back()), inside);
+}
+
+template <class T>
+[[nodiscard]] T torque_limit_of(const MotorParams& p, T speed_radps) noexcept {
+  const T w = lane_abs(speed_radps);
+  return lane_select(w > p.speed_max_radps, T(0.0),
+                     lane_select(w * p.torque_max_Nm <= p.power_max_W, T(p.torque_max_Nm), p.power_max_W / w));
+}
+
+template <class T>
+[[nodiscard]] T electrical_power_of(const MotorParams& p, T torque_Nm, T speed_radps) noexcept {
+  T loss = p.losses.loss(torque_Nm, speed_radps);
+  // The road load already charged the car with the drag these losses contain.
+  if (p.spin_drag_in_road_load) loss = lane_max(T(0.0), loss - p.spin_losses.loss(speed_radps));
+  const T power = torque_Nm * speed_radps + loss;
+  if (p.inverter_on_at_zero_torque) return power;
+  return lane_select(torque_Nm == 0.0, T(0.0), power);
+}
+
+template <class T>
+[[nodiscard]] T spin_drag_torque_of(const MotorParams& p, T speed_radps) noexcept {
+  const bool drags = p.drag_with_inverter_off == ZeroTorqueDrag::SpinLosses;
+  if (drags == p.spin_drag_in_road_load) return T(0.0);  // the road load holds exactly what the machine does
+  const T w = lane_abs(speed_radps);
+  const T drag_Nm = lane_min(T(p.torque_max_Nm), p.spin_losses.loss(w) / w);
+  // A drive unit that does not drag, on a coast-down road load that holds its drag: the credit.
+  return lane_select(w < 1e-6, T(0.0), drags ? T(-drag_Nm) : drag_Nm);
+}
 
 }  // namespace pgaccs

@@ -47,9 +47,26 @@ struct VehicleBodyStep {
 
 /// Speed at the end of a step of dt under these forces, before the standstill clamp (for
 /// limiting a torque at the speed the step will reach).
+template <class T>
+[[nodiscard]] inline T speed_after_step_mps(const VehicleBodyParams& p, T v_mps, const RoadLoadOf<T>& load,
+                                            T wheel_force_N, T hydraulic_force_N, double dt_s) noexcept {
+  return v_mps + (wheel_force_N - load.total_N() - hydraulic_force_N) / p.equivalent_mass_kg() * dt_s;
+}
 [[nodiscard]] inline double speed_after_step_mps(const VehicleBodyParams& p, double v_mps, const RoadLoad& load,
                                                  double wheel_force_N, double hydraulic_force_N, double dt_s) noexcept {
-  return v_mps + (wheel_force_N - load.total_N() - hydraulic_force_N) / p.equivalent_mass_kg() * dt_s;
+  return speed_after_step_mps<double>(p, v_mps, load, wheel_force_N, hydraulic_force_N, dt_s);
+}
+
+/// The step from v0 to v1 (explicit Euler on v, trapezoid on x): its acceleration and distance,
+/// and x moved on by that distance.
+template <class T>
+struct BodyMotionOf {
+  T accel_mps2;
+  T distance_m;
+};
+template <class T>
+[[nodiscard]] inline BodyMotionOf<T> body_motion(T v0_mps, T v1_mps, double dt_s) noexcept {
+  return {(v1_mps - v0_mps) / dt_s, 0.5 * (v0_mps + v1_mps) * dt_s};
 }
 
 /// Advances x and v by dt with forces evaluated at the start of the step (explicit Euler on v,
