@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(pagmo REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(xsimd REQUIRED)    # the batch engine's SIMD lanes (header-only, in /usr/include: its target would pull in xtl)
 find_package(TBB REQUIRED)      # the parallel loops (sweeps, optimiser batches)  # SHA-256 of the inputs a result names
 
 # Warnings are errors for our code only; third-party headers come in as SYSTEM.
@@ -59,6 +60,18 @@ if(PGACCS_USE_LTO)
   # Whatever links the core runs the LTO step over those objects.
   target_link_options(pgaccs_core INTERFACE -flto=auto)
 endif()
+# The batch engine's lanes: one translation unit per instruction set, chosen at run time
+# (sim/batch_simulator.h). No FMA contraction on any path, so that every path, and the
+# single-car step built for baseline x86-64, give the same bits. Not in the LTO set: code built
+# for AVX must not be merged into code that runs on any x86-64.
+function(pgaccs_lane_kernel isa)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/batch_kernel_${isa}.cpp TARGET_DIRECTORY pgaccs_core
+                              PROPERTIES COMPILE_OPTIONS "${ARGN};-ffp-contract=off;-Wno-maybe-uninitialized")
+endfunction()
+# (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 gather intrinsics.)
+pgaccs_lane_kernel(avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw)
+pgaccs_lane_kernel(avx2 -mavx2)
+pgaccs_lane_kernel(sse2)
 configure_file(include/pgaccs/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/pgaccs/version.h @ONLY)
 target_include_directories(pgaccs_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>

@@ -15,6 +15,7 @@
 #include "pgaccs/opt/igpso.h"
 #include "pgaccs/opt/pulse_glide_problem.h"
 #include "pgaccs/scenario/drive_cycle.h"
+#include "pgaccs/sim/batch_simulator.h"
 #include "pgaccs/sim/platoon.h"
 #include "pgaccs/sim/simulator.h"
 
@@ -124,6 +125,42 @@ void BM_PngTripStep(benchmark::State& state) {
   time_whole_runs(state, trip);
 }
 BENCHMARK(BM_PngTripStep)->Unit(benchmark::kMillisecond);
+
+// N PnG trips of experiment C's search (dt = 0.02 s), a_x1 and a_x2 spread over the search box as a
+// swarm spreads them (seeded), on one core: each car alone (Simulator), and all in the batch
+// engine's lanes (BatchSimulator, the widest instruction set here, or PGACCS_SIMD). Items are
+// car-steps; the two give the same summaries bit for bit (tests/sim/batch_simulator_test.cpp).
+std::vector<Scenario> swarm_of_trips(std::size_t n) {
+  Scenario trip = load_scenario_file(std::string(PGACCS_SOURCE_DIR) + "/scenarios/c_png_trip.toml").scenario;
+  trip.dt_s = 0.02;
+  Random rng(17);
+  std::vector<Scenario> cars;
+  for (std::size_t k = 0; k < n; ++k) cars.push_back(with_pulse_glide(trip, rng.uniform(0.0, 2.0), rng.uniform(-2.0, 0.0)));
+  return cars;
+}
+
+void BM_PngTripsAlone(benchmark::State& state) {
+  const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
+  long long steps = 0;
+  for (auto _ : state) {
+    for (const Scenario& s : cars) steps += simulate(s, RunOptions::summary_only()).summary.steps;
+  }
+  state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PngTripsAlone)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_PngTripsBatch(benchmark::State& state) {
+  const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
+  long long steps = 0;
+  for (auto _ : state) {
+    BatchSimulator batch(cars);
+    batch.run();
+    for (std::size_t k = 0; k < batch.size(); ++k) steps += batch.car(k).summary().steps;
+  }
+  state.SetLabel(BatchSimulator::instruction_set());
+  state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PngTripsBatch)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // Experiment C's search: IGPSO with the paper's 20 x 20 on the 5 km PnG trip, all cores.
 void BM_IgpsoPaperBudget(benchmark::State& state) {

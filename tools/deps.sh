@@ -6,7 +6,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfmt-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libpagmo-dev libtbb-dev libboost-serialization-dev libeigen3-dev
-  libssl-dev
+  libssl-dev libxsimd-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest python3-pandas python3-distributed
   python3-venv python3-pip python3-setuptools python3-wheel
 )

@@ -71,6 +71,7 @@ class Simulator {
   [[nodiscard]] long long expected_steps() const noexcept;
 
  private:
+  friend class BatchSimulator;  // moves a car's state in and out of its lane
   // What the controllers ask for in a step.
   struct Command {
     ActiveMode mode = ActiveMode::ConstantSpeed;

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// Many cars stepped in lockstep, one per SIMD lane (structure of arrays), with the same physics
+/// and the same results, bit for bit, as one Simulator each.
+///
+/// The lanes run the free-road step of a cruising car (constant speed or pulse-and-glide, no
+/// traffic, no drive cycle, a flat road) through the same block functions the Simulator calls,
+/// instantiated over a batch of doubles (pgaccs/lanes.h). A step that leaves that path in some
+/// lane (a shift decision, a pulse-and-glide phase change, braking, a battery or grip limit, the
+/// first and the last step, a stop) is not kept for that lane: the lane's own Simulator makes it,
+/// from the same state, and the lane goes on from there. A car that cannot be batched at all runs
+/// as its own Simulator (a batch of one). A finished car leaves the lanes and costs nothing more.
+///
+/// The instruction set (AVX-512, AVX2 or SSE2) is chosen at run time; every path gives the same
+/// bits (no FMA contraction anywhere).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pgaccs/sim/simulator.h"
+
+namespace pgaccs {
+
+struct BatchLanes;
+
+class BatchSimulator {
+ public:
+  /// @throws InputError if a scenario is inconsistent (as Simulator)
+  explicit BatchSimulator(std::vector<Scenario> cars);
+  ~BatchSimulator();
+  BatchSimulator(const BatchSimulator&) = delete;
+  BatchSimulator& operator=(const BatchSimulator&) = delete;
+
+  /// Called after every step a car's own Simulator makes (in a lane that left the fast path, or
+  /// for a car outside the lanes). The lanes' fast path changes no discrete state (gear, pulse-
+  /// and-glide phase and pulse count, action other than drive or slide), so an observer of those
+  /// sees every change here.
+  std::function<void(std::size_t car, const Simulator& sim)> after_scalar_step;
+
+  /// Runs every car to its stop condition.
+  void run();
+
+  [[nodiscard]] std::size_t size() const noexcept { return cars_.size(); }
+  /// Car k (its state once run() has returned: summary(), pulse_glide_state(), ...).
+  [[nodiscard]] const Simulator& car(std::size_t k) const noexcept { return cars_[k]; }
+  /// How many cars ran in the lanes (the others ran alone).
+  [[nodiscard]] std::size_t lane_cars() const noexcept { return lane_cars_; }
+  /// Car-steps made in the lanes and by the cars' own Simulators (the scalar path).
+  [[nodiscard]] long long lane_steps() const noexcept { return lane_steps_; }
+  [[nodiscard]] long long scalar_steps() const noexcept { return scalar_steps_; }
+
+  /// Why scenario s cannot share lanes with `first` (the batch's first car), or "" if it can.
+  [[nodiscard]] static std::string why_not_in_lanes(const Scenario& s, const Scenario& first);
+  /// The instruction set the lanes use on this machine: "avx512", "avx2" or "sse2".
+  [[nodiscard]] static const char* instruction_set() noexcept;
+  /// Makes later batches use this instruction set ("avx512", "avx2", "sse2") if the machine has it;
+  /// false (and no change) if not. For tests and comparisons: every set gives the same bits.
+  static bool use_instruction_set(const std::string& name) noexcept;
+  /// Lanes per register on this machine (8, 4 or 2).
+  [[nodiscard]] static std::size_t lane_width() noexcept;
+
+ private:
+  void load_lane(std::size_t lane);   // the lane's Simulator's state into the lanes
+  void store_lane(std::size_t lane);  // the lanes' state into the lane's Simulator
+  void scalar_step(std::size_t lane);
+  [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
+  void move_lane(std::size_t from, std::size_t to);
+
+  std::vector<Simulator> cars_;
+  std::unique_ptr<BatchLanes> lanes_;
+  std::size_t lane_cars_ = 0;
+  long long lane_steps_ = 0, scalar_steps_ = 0;
+};
+
+}  // namespace pgaccs

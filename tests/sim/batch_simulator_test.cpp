@@ -1,0 +1,135 @@
+// The batch engine (sim/batch_simulator.h) gives each car the summary its own Simulator gives, bit
+// for bit, on every instruction set: on every shipped scenario, and on a seeded random population
+// of free-road trips over the documented class (pulse-and-glide and constant speed, set and
+// initial speeds, SOC, PnG slopes and band, time step, stop by distance or time).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pgaccs/opt/pulse_glide_problem.h"
+#include "pgaccs/opt/search_space.h"
+#include "pgaccs/sim/batch_simulator.h"
+#include "test_util.h"
+
+namespace pgaccs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> instruction_sets() {
+  std::vector<std::string> out;
+  for (const char* isa : {"avx512", "avx2", "sse2"}) {
+    if (BatchSimulator::use_instruction_set(isa)) out.emplace_back(isa);
+  }
+  return out;
+}
+
+// The random free-road trips: the paper's PnG trip (experiment C) with its settings drawn.
+std::vector<Scenario> random_trips(std::uint64_t seed, std::size_t n) {
+  const Scenario base = test::shipped("c_png_trip");
+  Random rng(seed);
+  std::vector<Scenario> cars;
+  for (std::size_t k = 0; k < n; ++k) {
+    Scenario s = base;
+    s.controller.cruise = rng.uniform() < 0.8 ? CruiseMode::PulseAndGlide : CruiseMode::ConstantSpeed;
+    s.controller.set_speed_mps = rng.uniform(40.0, 110.0) / 3.6;
+    s.controller.pulse_glide.band_mps = rng.uniform(2.0, 10.0) / 3.6;
+    s.controller.pulse_glide.pulse_accel_mps2 = rng.uniform(0.05, 1.5);
+    s.controller.pulse_glide.glide_accel_mps2 = -rng.uniform(0.0, 0.4);
+    s.initial_speed_mps = s.controller.set_speed_mps + rng.uniform(-15.0, 5.0) / 3.6;
+    s.initial_soc = rng.uniform(0.3, 0.95);
+    if (rng.uniform() < 0.3) {
+      s.stop.distance_m = std::numeric_limits<double>::infinity();
+      s.stop.time_s = rng.uniform(20.0, 200.0);
+    } else {
+      s.stop.distance_m = rng.uniform(500.0, 3000.0);
+    }
+    cars.push_back(s);
+  }
+  return cars;
+}
+
+TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructionSet) {
+  for (const double dt : {0.01, 0.02}) {
+    std::vector<Scenario> cars = random_trips(20261222 + static_cast<std::uint64_t>(dt * 1000), 37);
+    for (Scenario& s : cars) s.dt_s = dt;
+    std::vector<std::string> single;
+    for (const Scenario& s : cars) single.push_back(test::summary_text(simulate(s, RunOptions::summary_only()).summary));
+    for (const std::string& isa : instruction_sets()) {
+      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+      BatchSimulator batch(cars);
+      batch.run();
+      ASSERT_EQ(batch.lane_cars(), cars.size()) << isa;
+      for (std::size_t k = 0; k < cars.size(); ++k) {
+        EXPECT_EQ(test::summary_text(batch.car(k).summary()), single[k]) << isa << " dt " << dt << " car " << k;
+      }
+      // The lanes did the work (a shift decision every 0.1 s and the phase changes are the cars' own).
+      EXPECT_GT(batch.lane_steps(), 3 * batch.scalar_steps()) << isa << " dt " << dt;
+    }
+  }
+}
+
+TEST(BatchSimulator, EveryShippedScenarioAloneOrInLanesGivesItsOwnSummary) {
+  std::vector<Scenario> cars;
+  for (const auto& e : fs::directory_iterator(test::repo_path("scenarios"))) {
+    if (e.path().extension() == ".toml") cars.push_back(load_scenario_file(e.path().string()).scenario);
+  }
+  ASSERT_GE(cars.size(), 14u);
+  std::vector<std::string> single;
+  for (const Scenario& s : cars) single.push_back(test::summary_text(simulate(s, RunOptions::summary_only()).summary));
+  for (const std::string& isa : instruction_sets()) {
+    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+    BatchSimulator batch(cars);
+    batch.run();
+    EXPECT_GE(batch.lane_cars(), 2u);  // the PnG and CC trips of experiment C
+    for (std::size_t k = 0; k < cars.size(); ++k) EXPECT_EQ(test::summary_text(batch.car(k).summary()), single[k]) << cars[k].name;
+  }
+}
+
+TEST(BatchSimulator, CarsOfAnotherVehicleRunAloneAndTheReasonIsSaid) {
+  const Scenario c = test::shipped("c_png_trip");
+  Scenario heavier = c;
+  heavier.vehicle.body.mass_kg += 100.0;
+  EXPECT_EQ(BatchSimulator::why_not_in_lanes(c, c), "");
+  EXPECT_NE(BatchSimulator::why_not_in_lanes(heavier, c), "");
+  EXPECT_NE(BatchSimulator::why_not_in_lanes(test::shipped("a1_lead_accelerates"), c), "");
+  BatchSimulator batch({c, heavier, c});
+  batch.run();
+  EXPECT_EQ(batch.lane_cars(), 2u);
+  EXPECT_EQ(test::summary_text(batch.car(1).summary()), test::summary_text(simulate(heavier, RunOptions::summary_only()).summary));
+  EXPECT_EQ(test::summary_text(batch.car(2).summary()), test::summary_text(batch.car(0).summary()));
+}
+
+// The PnG fitness in lanes is evaluate_pulse_glide's, point by point, over experiment C's search box
+// (where glides steeper than the slide brake, and pulses of 2 m/s^2 change phase every second), on
+// both objectives, and evaluate_batch gives the same values on 1 and 2 threads.
+TEST(BatchSimulator, PulseGlideFitnessInLanesIsTheSingleTripsOverTheSearchBox) {
+  PulseGlideProblem p;
+  p.trip = test::shipped("c_png_trip");
+  p.trip.dt_s = 0.02;
+  Random rng(4711);
+  std::vector<Point> xs;
+  for (int k = 0; k < 45; ++k) xs.push_back({rng.uniform(0.0, 2.0), rng.uniform(-2.0, 0.0)});
+  for (const PulseGlideObjective objective : {PulseGlideObjective::TripSocCost, PulseGlideObjective::CycleAverageSocCost}) {
+    p.objective = objective;
+    const std::vector<PulseGlideOutcome> lanes = evaluate_pulse_glide_batch(p, xs.data(), xs.size());
+    int feasible = 0;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const PulseGlideOutcome one = evaluate_pulse_glide(p, xs[k][0], xs[k][1]);
+      EXPECT_EQ(lanes[k].fitness, one.fitness) << k;
+      EXPECT_EQ(lanes[k].feasible, one.feasible) << k;
+      EXPECT_EQ(test::summary_text(lanes[k].summary), test::summary_text(one.summary)) << k;
+      feasible += one.feasible;
+    }
+    EXPECT_GT(feasible, 10);
+    const Fitness f = pulse_glide_fitness(p);
+    EXPECT_EQ(evaluate_batch(f, xs, 1), evaluate_batch(f, xs, 2));
+    EXPECT_EQ(evaluate_batch(f, xs, 1)[7], evaluate_pulse_glide(p, xs[7][0], xs[7][1]).fitness);
+  }
+}
+
+}  // namespace
+}  // namespace pgaccs
