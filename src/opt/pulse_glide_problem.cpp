@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pgaccs/io/errors.h"
+#include "pgaccs/sim/batch_simulator.h"
 
 namespace pgaccs {
 
@@ -42,23 +43,16 @@ Scenario constant_speed_twin(const Scenario& trip) {
   return s;
 }
 
-PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_accel_mps2, double glide_accel_mps2,
-                                       RunResult* trace) {
-  Simulator sim(with_pulse_glide(p.trip, pulse_accel_mps2, glide_accel_mps2));
-  if (trace) {
-    trace->trace.clear();
-    trace->trace.reserve(static_cast<std::size_t>(sim.expected_steps()));
-  }
-  // SOC and position each time the glide reaches the bottom (a new pulse begins).
+namespace {
+
+// SOC and position each time the glide reaches the bottom (a new pulse begins), watched step by
+// step.
+struct PulseBottoms {
   int bottoms = 0;
   double soc_first = 0.0, x_first = 0.0, soc_last = 0.0, x_last = 0.0;
-  int pulses = sim.pulse_glide_state().pulses_started;
-  while (!sim.done()) {
-    if (trace) {
-      trace->trace.push_back(sim.step());
-    } else {
-      sim.advance();  // the fitness reads the state, not the row
-    }
+  int pulses = 0;
+  explicit PulseBottoms(const Simulator& sim) : pulses(sim.pulse_glide_state().pulses_started) {}
+  void observe(const Simulator& sim) {
     const int now = sim.pulse_glide_state().pulses_started;
     if (now > pulses && now >= 2) {
       (bottoms++ == 0 ? soc_first : soc_last) = sim.battery_state().soc;
@@ -66,9 +60,12 @@ PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_
     }
     pulses = now;
   }
+};
+
+// The trip's fitness from its end state and its bottoms.
+PulseGlideOutcome outcome_of(const PulseGlideProblem& p, const Simulator& sim, const PulseBottoms& b) {
   PulseGlideOutcome out;
   out.summary = sim.summary();
-  if (trace) trace->summary = out.summary;
   out.trip_soc_cost = out.summary.soc_cost();
 
   const ControllerParams& c = p.trip.controller;
@@ -87,20 +84,65 @@ PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_
     const double in_cycle = x.phase == PulseGlidePhase::Pulse ? x.v_ref_mps - bottom : band2 + (top - x.v_ref_mps);
     done = (top - start) + band2 + 2.0 * band2 * (x.pulses_started - 2) + in_cycle;
   }
-  out.feasible = done >= needed - 1e-12 && (averaged ? bottoms >= 2 : x.pulses_started >= 2);
+  out.feasible = done >= needed - 1e-12 && (averaged ? b.bottoms >= 2 : x.pulses_started >= 2);
   if (!out.feasible) {
     out.cycle_share = std::clamp(done / needed, 0.0, 1.0);
     out.fitness = p.infeasible_penalty + (1.0 - out.cycle_share);
     return out;
   }
   out.cycle_share = 1.0;
-  out.fitness = averaged ? (soc_first - soc_last) / (x_last - x_first) * p.trip.stop.distance_m : out.trip_soc_cost;
+  out.fitness = averaged ? (b.soc_first - b.soc_last) / (b.x_last - b.x_first) * p.trip.stop.distance_m : out.trip_soc_cost;
+  return out;
+}
+
+}  // namespace
+
+PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_accel_mps2, double glide_accel_mps2,
+                                       RunResult* trace) {
+  Simulator sim(with_pulse_glide(p.trip, pulse_accel_mps2, glide_accel_mps2));
+  if (trace) {
+    trace->trace.clear();
+    trace->trace.reserve(static_cast<std::size_t>(sim.expected_steps()));
+  }
+  PulseBottoms bottoms(sim);
+  while (!sim.done()) {
+    if (trace) {
+      trace->trace.push_back(sim.step());
+    } else {
+      sim.advance();  // the fitness reads the state, not the row
+    }
+    bottoms.observe(sim);
+  }
+  PulseGlideOutcome out = outcome_of(p, sim, bottoms);
+  if (trace) trace->summary = out.summary;
+  return out;
+}
+
+std::vector<PulseGlideOutcome> evaluate_pulse_glide_batch(const PulseGlideProblem& p, const Point* xs, std::size_t n) {
+  std::vector<Scenario> trips;
+  trips.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) trips.push_back(with_pulse_glide(p.trip, xs[k][0], xs[k][1]));
+  BatchSimulator batch(std::move(trips));
+  std::vector<PulseBottoms> bottoms;
+  bottoms.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) bottoms.emplace_back(batch.car(k));
+  // A new pulse begins only on a step the car's own Simulator makes (a phase change).
+  batch.after_scalar_step = [&bottoms](std::size_t car, const Simulator& sim) { bottoms[car].observe(sim); };
+  batch.run();
+  std::vector<PulseGlideOutcome> out;
+  out.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) out.push_back(outcome_of(p, batch.car(k), bottoms[k]));
   return out;
 }
 
 Fitness pulse_glide_fitness(const PulseGlideProblem& p) {
   validate(p);
-  return [p](const Point& x) { return evaluate_pulse_glide(p, x[0], x[1]).fitness; };
+  auto one = [p](const Point& x) { return evaluate_pulse_glide(p, x[0], x[1]).fitness; };
+  auto many = [p](const Point* xs, std::size_t n, double* out) {
+    const std::vector<PulseGlideOutcome> r = evaluate_pulse_glide_batch(p, xs, n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = r[k].fitness;
+  };
+  return Fitness(one, many);
 }
 
 TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_accel_mps2, RunResult* trace,

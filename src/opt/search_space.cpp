@@ -10,7 +10,6 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
-#include <thread>
 
 namespace pgaccs {
 
@@ -54,7 +53,19 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 
 std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& xs, int threads) {
   std::vector<double> out(xs.size());
-  parallel_for(xs.size(), threads, [&](std::size_t i) { out[i] = f(xs[i]); });
+  if (!f.many() || xs.size() < 2) {
+    parallel_for(xs.size(), threads, [&](std::size_t i) { out[i] = f(xs[i]); });
+    return out;
+  }
+  // One share per thread (each a batch), none above kFitnessBatch points.
+  const std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads)
+                                          : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
+  const std::size_t share = std::min(kFitnessBatch, (xs.size() + workers - 1) / workers);
+  const std::size_t shares = (xs.size() + share - 1) / share;
+  parallel_for(shares, threads, [&](std::size_t k) {
+    const std::size_t first = k * share, n = std::min(share, xs.size() - first);
+    f.many()(xs.data() + first, n, out.data() + first);
+  });
   return out;
 }
 

@@ -51,7 +51,13 @@ struct PulseGlideOutcome {
 [[nodiscard]] PulseGlideOutcome evaluate_pulse_glide(const PulseGlideProblem& p, double pulse_accel_mps2,
                                                      double glide_accel_mps2, RunResult* trace = nullptr);
 
-/// The fitness over [a_x1, a_x2], safe to call from several threads.
+/// The same for n points [a_x1, a_x2] at once, in the batch engine's lanes (sim/batch_simulator.h):
+/// each outcome is evaluate_pulse_glide's for its point, bit for bit.
+[[nodiscard]] std::vector<PulseGlideOutcome> evaluate_pulse_glide_batch(const PulseGlideProblem& p, const Point* xs,
+                                                                        std::size_t n);
+
+/// The fitness over [a_x1, a_x2], safe to call from several threads; it evaluates a batch of
+/// points in the lanes (Fitness::many).
 [[nodiscard]] Fitness pulse_glide_fitness(const PulseGlideProblem& p);
 
 /// The trip with the given pulse and glide.

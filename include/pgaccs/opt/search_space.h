@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pgaccs {
@@ -21,8 +23,26 @@ struct Box {
 };
 
 /// A fitness to minimise. It must be safe to call from several threads at once, and finite
-/// (infeasible points get a finite penalty).
-using Fitness = std::function<double(const Point&)>;
+/// (infeasible points get a finite penalty). It may also evaluate many points in one call (a batch
+/// engine behind it, such as the PnG trip's lanes): `many` must give each point what `one` gives,
+/// bit for bit, so that where evaluate_batch splits the points never changes a result.
+class Fitness {
+ public:
+  using One = std::function<double(const Point&)>;
+  using Many = std::function<void(const Point* xs, std::size_t n, double* out)>;
+  Fitness() = default;
+  template <class F, class = std::enable_if_t<std::is_invocable_r_v<double, const F&, const Point&> &&
+                                              !std::is_same_v<std::decay_t<F>, Fitness>>>
+  Fitness(F one) : one_(std::move(one)) {}  // NOLINT: a lambda is a fitness
+  Fitness(One one, Many many) : one_(std::move(one)), many_(std::move(many)) {}
+  double operator()(const Point& x) const { return one_(x); }
+  [[nodiscard]] explicit operator bool() const noexcept { return static_cast<bool>(one_); }
+  [[nodiscard]] const Many& many() const noexcept { return many_; }
+
+ private:
+  One one_;
+  Many many_;
+};
 
 /// Runs body(0) .. body(n - 1) on `threads` threads (<= 0: all cores), each index once. The first
 /// exception thrown by a body is rethrown after all threads finish.
@@ -34,7 +54,9 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
                   const std::function<void(std::size_t done, std::size_t all)>& finished);
 
 /// f at each point, on `threads` threads (<= 0: all cores). Each result lands in its own slot, so
-/// the output is the same for any thread count.
+/// the output is the same for any thread count. A fitness that evaluates many points at once gets
+/// them in one share per thread, at most kFitnessBatch points each.
+inline constexpr std::size_t kFitnessBatch = 64;
 [[nodiscard]] std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& xs,
                                                  int threads);
 
