@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace pgaccs {
 
@@ -25,6 +26,7 @@ struct LaneOps<double> {
   static double copysign(double magnitude, double sign) noexcept { return std::copysign(magnitude, sign); }
   static bool isfinite(double x) noexcept { return std::isfinite(x); }
   static bool any(bool c) noexcept { return c; }
+  static bool all(bool c) noexcept { return c; }
   /// Toward zero, for 0 <= x < 2^63 (a table cell: one conversion each way, no libm call).
   static double trunc(double x) noexcept { return static_cast<double>(static_cast<std::ptrdiff_t>(x)); }
   /// table[i] for a whole number i >= 0 held as a double (lanes gather one entry each).
@@ -40,6 +42,21 @@ template <class T, class M>
 [[nodiscard]] inline T lane_select(const M& c, const T& a, const T& b) noexcept {
   return LaneOps<T>::select(c, a, b);
 }
+/// c ? a() : b(), lane by lane, computing a side only where some lane takes it: for one car a
+/// branch; for lanes that all agree, one side (most steps: all cars drive, or all spin below the
+/// corner speed), else both and a select. The same bits as either.
+template <class M, class A, class B>
+[[nodiscard]] inline auto lane_if(const M& c, A a, B b) noexcept {
+  using T = decltype(a());
+  if constexpr (std::is_same_v<T, double>) {
+    return c ? a() : b();
+  } else {
+    if (LaneOps<T>::all(c)) return a();
+    if (!LaneOps<T>::any(c)) return b();
+    return LaneOps<T>::select(c, a(), b());
+  }
+}
+
 /// std::min's rule, (b < a) ? b : a, so that NaN and -0 come out as std::min gives them.
 template <class T>
 [[nodiscard]] inline T lane_min(const T& a, const T& b) noexcept {

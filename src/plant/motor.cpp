@@ -51,8 +51,10 @@ LossMap::LossMap(std::vector<double> torque_Nm, std::vector<double> speed_radps,
     : torque_(std::move(torque_Nm)), speed_(std::move(speed_radps)), loss_(std::move(loss_W)) {
   uniform_ = evenly_spaced(torque_) && evenly_spaced(speed_);
   auto axis = [](const std::vector<double>& g) {
-    return Axis{g.front(), g.back(), static_cast<double>(g.size() - 1) / (g.back() - g.front()), g.size() - 2};
+    return Axis{g.front(), g.back(), static_cast<double>(g.size() - 1) / (g.back() - g.front()), g.size() - 2,
+                static_cast<double>(g.size() - 2)};
   };
+  row_length_ = static_cast<double>(speed_.size());
   torque_axis_ = axis(torque_);
   speed_axis_ = axis(speed_);
 }

@@ -36,6 +36,7 @@ struct LaneOps<xsimd::batch<double, A>> {
   static T copysign(const T& magnitude, const T& sign) noexcept { return xsimd::copysign(magnitude, sign); }
   static Mask isfinite(const T& x) noexcept { return xsimd::isfinite(x); }
   static bool any(const Mask& c) noexcept { return xsimd::any(c); }
+  static bool all(const Mask& c) noexcept { return xsimd::all(c); }
   static T trunc(const T& x) noexcept { return xsimd::to_float(xsimd::to_int(x)); }
   static T gather(const double* table, const T& i) noexcept {
     // The gather instructions themselves (xsimd 8's generic gather inserts lane by lane).

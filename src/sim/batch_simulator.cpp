@@ -224,6 +224,15 @@ void BatchSimulator::move_lane(std::size_t from, std::size_t to) {
   L.car[to] = L.car[from];
 }
 
+// The lanes after the last running one, up to the end of its register, hold copies of it: they
+// are never kept, and as copies they take the same side of every select, so that they do not make
+// the register compute both sides (a stale copy would).
+void BatchSimulator::shadow_last_lane() {
+  BatchLanes& L = *lanes_;
+  const std::size_t end = (L.active + width_ - 1) / width_ * width_;
+  for (std::size_t i = L.active; i < end; ++i) move_lane(L.active - 1, i);
+}
+
 void BatchSimulator::scalar_step(std::size_t i) {
   const std::size_t k = lanes_->car[i];
   store_lane(i);
@@ -272,9 +281,9 @@ void BatchSimulator::run() {
     L.car[i] = in_lanes[i];
     load_lane(i);
   }
-  // The lanes past the last car hold copies of the first: valid numbers that are never kept.
-  for (std::size_t i = in_lanes.size(); i < padded; ++i) move_lane(0, i);
   L.active = in_lanes.size();
+  width_ = isa.width;
+  shadow_last_lane();
 
   const Scenario& shared = first->scenario_;
   LaneModel model;
@@ -290,11 +299,13 @@ void BatchSimulator::run() {
     for (std::size_t i = 0; i < L.active; ++i) {
       if (L.scalar[i] != 0.0) {
         scalar_step(i);
+        if (i + 1 == L.active) shadow_last_lane();
       } else {
         ++lane_steps_;
       }
     }
     // A finished car leaves the lanes: the last running lane takes its place.
+    const std::size_t before = L.active;
     for (std::size_t i = 0; i < L.active;) {
       if (!lane_done(i)) {
         ++i;
@@ -304,6 +315,7 @@ void BatchSimulator::run() {
       --L.active;
       if (i != L.active) move_lane(L.active, i);
     }
+    if (L.active != before && L.active > 0) shadow_last_lane();
   }
 }
 

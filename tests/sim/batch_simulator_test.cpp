@@ -52,22 +52,34 @@ std::vector<Scenario> random_trips(std::uint64_t seed, std::size_t n) {
   return cars;
 }
 
+std::vector<std::string> summaries_alone(const std::vector<Scenario>& cars) {
+  std::vector<std::string> out;
+  for (const Scenario& s : cars) out.push_back(test::summary_text(simulate(s, RunOptions::summary_only()).summary));
+  return out;
+}
+
+// Each car of a batch against its summary alone (the cars' names say which differs).
+void expect_summaries(const BatchSimulator& batch, const std::vector<std::string>& alone, const std::string& what) {
+  ASSERT_EQ(batch.size(), alone.size());
+  for (std::size_t k = 0; k < alone.size(); ++k) {
+    EXPECT_EQ(test::summary_text(batch.car(k).summary()), alone[k]) << what << ": car " << k << " " << batch.car(k).scenario().name;
+  }
+}
+
 TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructionSet) {
   for (const double dt : {0.01, 0.02}) {
     std::vector<Scenario> cars = random_trips(20261222 + static_cast<std::uint64_t>(dt * 1000), 37);
     for (Scenario& s : cars) s.dt_s = dt;
-    std::vector<std::string> single;
-    for (const Scenario& s : cars) single.push_back(test::summary_text(simulate(s, RunOptions::summary_only()).summary));
+    const std::vector<std::string> alone = summaries_alone(cars);
     for (const std::string& isa : instruction_sets()) {
       ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
       BatchSimulator batch(cars);
       batch.run();
       ASSERT_EQ(batch.lane_cars(), cars.size()) << isa;
-      for (std::size_t k = 0; k < cars.size(); ++k) {
-        EXPECT_EQ(test::summary_text(batch.car(k).summary()), single[k]) << isa << " dt " << dt << " car " << k;
-      }
-      // The lanes did the work (a shift decision every 0.1 s and the phase changes are the cars' own).
-      EXPECT_GT(batch.lane_steps(), 3 * batch.scalar_steps()) << isa << " dt " << dt;
+      expect_summaries(batch, alone, isa + " dt " + std::to_string(dt));
+      // The lanes did the work: only the first and last steps, phase changes and the like are the
+      // cars' own.
+      EXPECT_GT(batch.lane_steps(), 20 * batch.scalar_steps()) << isa << " dt " << dt;
     }
   }
 }
@@ -78,14 +90,13 @@ TEST(BatchSimulator, EveryShippedScenarioAloneOrInLanesGivesItsOwnSummary) {
     if (e.path().extension() == ".toml") cars.push_back(load_scenario_file(e.path().string()).scenario);
   }
   ASSERT_GE(cars.size(), 14u);
-  std::vector<std::string> single;
-  for (const Scenario& s : cars) single.push_back(test::summary_text(simulate(s, RunOptions::summary_only()).summary));
+  const std::vector<std::string> alone = summaries_alone(cars);
   for (const std::string& isa : instruction_sets()) {
     ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
     BatchSimulator batch(cars);
     batch.run();
     EXPECT_GE(batch.lane_cars(), 2u);  // the PnG and CC trips of experiment C
-    for (std::size_t k = 0; k < cars.size(); ++k) EXPECT_EQ(test::summary_text(batch.car(k).summary()), single[k]) << cars[k].name;
+    expect_summaries(batch, alone, isa);
   }
 }
 

@@ -101,13 +101,18 @@ template <class T>
                                                double dt_s, T& soc) noexcept {
   BatteryStepOf<T> s;
   const MaskOf<T> charging = power_request_W < 0.0;
-  const T charge_limit = lane_select(soc >= 1.0, T(0.0), T(p.charge_power_max_W));
-  const T discharge_limit = max_discharge_power_of(p, at);
-  const MaskOf<T> over_charge = -power_request_W > charge_limit;
-  const MaskOf<T> over_discharge = power_request_W > discharge_limit;
-  const T power = lane_select(charging, lane_select(over_charge, T(-charge_limit), power_request_W),
-                              lane_select(over_discharge, discharge_limit, power_request_W));
-  s.power_limited = (charging && over_charge) || (!charging && over_discharge);
+  // Within what the pack can take (charging) or give (discharging) now.
+  const T power = lane_if(
+      charging,
+      [&] {
+        const T limit = lane_select(soc >= 1.0, T(0.0), T(p.charge_power_max_W));
+        return lane_select(-power_request_W > limit, T(-limit), power_request_W);
+      },
+      [&] {
+        const T limit = max_discharge_power_of(p, at);
+        return lane_select(power_request_W > limit, limit, power_request_W);
+      });
+  s.power_limited = power != power_request_W;
   s.ocv_V = at.ocv_V;
   s.resistance_ohm = lane_select(charging, at.charge_resistance_ohm, at.discharge_resistance_ohm);
   const T voc = s.ocv_V, r = s.resistance_ohm;

@@ -42,13 +42,15 @@ template <class T>
 }
 template <class T>
 [[nodiscard]] inline T wheel_torque_Nm(T motor_torque_Nm, T overall_ratio, T efficiency) noexcept {
-  return lane_select(motor_torque_Nm >= 0.0, motor_torque_Nm * overall_ratio * efficiency,
-                     motor_torque_Nm * overall_ratio / efficiency);
+  return lane_if(
+      motor_torque_Nm >= 0.0, [&] { return T(motor_torque_Nm * overall_ratio * efficiency); },
+      [&] { return T(motor_torque_Nm * overall_ratio / efficiency); });
 }
 template <class T>
 [[nodiscard]] inline T motor_torque_for_wheel_Nm(T wheel_torque_Nm, T overall_ratio, T efficiency) noexcept {
-  return lane_select(wheel_torque_Nm >= 0.0, wheel_torque_Nm / (overall_ratio * efficiency),
-                     wheel_torque_Nm * efficiency / overall_ratio);
+  return lane_if(
+      wheel_torque_Nm >= 0.0, [&] { return T(wheel_torque_Nm / (overall_ratio * efficiency)); },
+      [&] { return T(wheel_torque_Nm * efficiency / overall_ratio); });
 }
 
 }  // namespace pgaccs

@@ -132,6 +132,7 @@ class LossMap {
   struct Axis {
     double front = 0.0, back = 0.0, step_inv = 0.0;
     std::size_t last_cell = 0;
+    double last_cell_index = 0.0;  // last_cell as a double: no unsigned conversion in the step
   };
   static void locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i, double& f) noexcept;
   // The cell (as a whole number) and the fraction on an evenly spaced axis, clamped to it.
@@ -148,6 +149,7 @@ class LossMap {
   }
   friend class LossMapTestAccess;
   std::vector<double> torque_, speed_, loss_;
+  double row_length_ = 0.0;  // speed_.size() as a double (the table's row stride)
   bool uniform_ = false;  // both grids evenly spaced: O(1) cell lookup
   Axis torque_axis_, speed_axis_;
 };
@@ -238,10 +240,16 @@ void build_spin_losses(MotorParams& p);
 
 template <class T>
 void LossMap::locate_even(const Axis& a, T x, T& i, T& f) noexcept {
-  const T last(static_cast<double>(a.last_cell));
-  const T u = (x - a.front) * a.step_inv;  // no division on the regular grid
-  const T k = LaneOps<T>::trunc(lane_clamp(u, T(0.0), last));
+  const T last(a.last_cell_index);
   const MaskOf<T> below = x <= a.front, above = x >= a.back;
+  if (!LaneOps<T>::any(below || above)) {  // inside the grid (as a step almost always is)
+    const T u = (x - a.front) * a.step_inv;  // no division on the regular grid
+    i = LaneOps<T>::trunc(lane_min(u, last));
+    f = u - i;
+    return;
+  }
+  const T u = (x - a.front) * a.step_inv;
+  const T k = LaneOps<T>::trunc(lane_clamp(u, T(0.0), last));
   i = lane_select(below, T(0.0), lane_select(above, last, k));
   f = lane_select(below, T(0.0), lane_select(above, T(1.0), u - k));
 }
@@ -251,7 +259,7 @@ T LossMap::loss_even(T torque_Nm, T speed_radps) const noexcept {
   T i, ft, j, fw;
   locate_even(torque_axis_, torque_Nm, i, ft);
   locate_even(speed_axis_, speed_radps, j, fw);
-  const double n = static_cast<double>(speed_.size());
+  const double n = row_length_;
   const T at = i * n + j;
   const double* l = loss_.data();
   return blend(LaneOps<T>::gather(l, at), LaneOps<T>::gather(l, at + 1.0), LaneOps<T>::gather(l, at + n),
@@ -284,18 +292,21 @@ T SpinLossCurve::loss(T speed_radps) const noexcept {
 template <class T>
 [[nodiscard]] T torque_limit_of(const MotorParams& p, T speed_radps) noexcept {
   const T w = lane_abs(speed_radps);
-  return lane_select(w > p.speed_max_radps, T(0.0),
-                     lane_select(w * p.torque_max_Nm <= p.power_max_W, T(p.torque_max_Nm), p.power_max_W / w));
+  const T envelope = lane_if(
+      w * p.torque_max_Nm <= p.power_max_W, [&] { return T(p.torque_max_Nm); }, [&] { return T(p.power_max_W / w); });
+  return lane_select(w > p.speed_max_radps, T(0.0), envelope);
 }
 
 template <class T>
 [[nodiscard]] T electrical_power_of(const MotorParams& p, T torque_Nm, T speed_radps) noexcept {
-  T loss = p.losses.loss(torque_Nm, speed_radps);
-  // The road load already charged the car with the drag these losses contain.
-  if (p.spin_drag_in_road_load) loss = lane_max(T(0.0), loss - p.spin_losses.loss(speed_radps));
-  const T power = torque_Nm * speed_radps + loss;
-  if (p.inverter_on_at_zero_torque) return power;
-  return lane_select(torque_Nm == 0.0, T(0.0), power);
+  auto power = [&] {
+    T loss = p.losses.loss(torque_Nm, speed_radps);
+    // The road load already charged the car with the drag these losses contain.
+    if (p.spin_drag_in_road_load) loss = lane_max(T(0.0), loss - p.spin_losses.loss(speed_radps));
+    return T(torque_Nm * speed_radps + loss);
+  };
+  if (p.inverter_on_at_zero_torque) return power();
+  return lane_if(torque_Nm == 0.0, [] { return T(0.0); }, power);
 }
 
 template <class T>
@@ -303,9 +314,13 @@ template <class T>
   const bool drags = p.drag_with_inverter_off == ZeroTorqueDrag::SpinLosses;
   if (drags == p.spin_drag_in_road_load) return T(0.0);  // the road load holds exactly what the machine does
   const T w = lane_abs(speed_radps);
-  const T drag_Nm = lane_min(T(p.torque_max_Nm), p.spin_losses.loss(w) / w);
-  // A drive unit that does not drag, on a coast-down road load that holds its drag: the credit.
-  return lane_select(w < 1e-6, T(0.0), drags ? T(-drag_Nm) : drag_Nm);
+  return lane_if(
+      w < 1e-6, [] { return T(0.0); },
+      [&] {
+        const T drag_Nm = lane_min(T(p.torque_max_Nm), p.spin_losses.loss(w) / w);
+        // A drive unit that does not drag, on a coast-down road load that holds its drag: the credit.
+        return drags ? T(-drag_Nm) : drag_Nm;
+      });
 }
 
 }  // namespace pgaccs

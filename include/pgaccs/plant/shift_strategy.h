@@ -104,6 +104,7 @@ template <class T>
     const T ratio(overall_ratio(g, k)), eta(g.efficiencies[static_cast<std::size_t>(k - 1)]);
     const T w = motor_speed_radps(v_mps, ratio, wheel_radius_m);
     const MaskOf<T> fits = !(w > m.speed_max_radps);  // a gear that overspeeds is not looked at
+    if (!LaneOps<T>::any(fits)) continue;
     const T limit = torque_limit_of(m, w);
     const T torque = motor_torque_for_wheel_Nm(wheel_torque, ratio, eta);
     const MaskOf<T> delivers = fits && lane_abs(torque) <= limit;
@@ -167,6 +168,7 @@ template <class T>
   const T w = motor_speed_radps(v_mps, ratio, wheel_radius_m);
   const MaskOf<T> forced = w > motor.speed_max_radps;
   const MaskOf<T> deciding = forced || due;
+  if (!LaneOps<T>::any(deciding)) return MaskOf<T>(false);  // between decisions
   c.time_since_decision_s = lane_select(deciding, T(0.0), c.time_since_decision_s);
   const T deliverable_N = lane_abs(wheel_torque_Nm(torque_limit_of(motor, w), ratio, efficiency)) / wheel_radius_m;
   const MaskOf<T> starved = MaskOf<T>(p.shift_when_starved) && lane_abs(wheel_force_N) > deliverable_N;

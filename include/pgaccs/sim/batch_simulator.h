@@ -69,10 +69,12 @@ class BatchSimulator {
   void scalar_step(std::size_t lane);
   [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
   void move_lane(std::size_t from, std::size_t to);
+  void shadow_last_lane();
 
   std::vector<Simulator> cars_;
   std::unique_ptr<BatchLanes> lanes_;
   std::size_t lane_cars_ = 0;
+  std::size_t width_ = 1;  // lanes per register
   long long lane_steps_ = 0, scalar_steps_ = 0;
 };
 
