@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "pgaccs/sim/batch_simulator.h"
 #include "pgaccs/sim/simulator.h"
 
 namespace {
@@ -56,4 +57,28 @@ TEST(StepLoop, RowLessStepAllocatesNothing) {
     while (!sim.done()) sim.advance();
     EXPECT_EQ(g_allocations.load() - before, 0) << (traffic ? "with traffic" : "free road");
   }
+}
+
+// The batch engine allocates its lanes once per run, however long the run: a batch of free-road
+// cruising cars (every instruction set steps them) run for 100 s and for 1,000 s allocates the
+// same.
+long batch_run_allocations(double stop_time_s) {
+  std::vector<Scenario> cars;
+  for (int k = 0; k < 11; ++k) {
+    Scenario s;
+    s.controller.cruise = k % 3 == 0 ? CruiseMode::ConstantSpeed : CruiseMode::PulseAndGlide;
+    s.controller.set_speed_mps = (50.0 + 5.0 * k) / 3.6;
+    s.initial_speed_mps = s.controller.set_speed_mps;
+    s.stop.time_s = stop_time_s;
+    cars.push_back(s);
+  }
+  BatchSimulator batch(cars);
+  const long before = g_allocations.load();
+  batch.run();
+  EXPECT_EQ(batch.lane_cars(), cars.size());
+  return g_allocations.load() - before;
+}
+
+TEST(StepLoop, BatchEngineAllocatesNothingPerStep) {
+  EXPECT_EQ(batch_run_allocations(100.0), batch_run_allocations(1000.0));
 }
