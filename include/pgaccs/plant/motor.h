@@ -241,6 +241,18 @@ void build_spin_losses(MotorParams& p);
 template <class T>
 void LossMap::locate_even(const Axis& a, T x, T& i, T& f) noexcept {
   const T last(a.last_cell_index);
+  if constexpr (std::is_same_v<T, double>) {  // one car: the edges are branches
+    if (x <= a.front) {
+      i = 0.0;
+      f = 0.0;
+      return;
+    }
+    if (x >= a.back) {
+      i = last;
+      f = 1.0;
+      return;
+    }
+  }
   const MaskOf<T> below = x <= a.front, above = x >= a.back;
   if (!LaneOps<T>::any(below || above)) {  // inside the grid (as a step almost always is)
     const T u = (x - a.front) * a.step_inv;  // no division on the regular grid
@@ -259,6 +271,13 @@ T LossMap::loss_even(T torque_Nm, T speed_radps) const noexcept {
   T i, ft, j, fw;
   locate_even(torque_axis_, torque_Nm, i, ft);
   locate_even(speed_axis_, speed_radps, j, fw);
+  if constexpr (std::is_same_v<T, double>) {
+    // One car: the cell's corners by integer arithmetic (shorter than through doubles).
+    const std::size_t row = speed_.size();
+    const double* c = &loss_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i)) * row +
+                             static_cast<std::size_t>(static_cast<std::ptrdiff_t>(j))];
+    return blend(c[0], c[1], c[row], c[row + 1], ft, fw);
+  }
   const double n = row_length_;
   const T at = i * n + j;
   const double* l = loss_.data();
