@@ -64,11 +64,15 @@ endif()
 # (sim/batch_simulator.h). No FMA contraction on any path, so that every path, and the
 # single-car step built for baseline x86-64, give the same bits. Not in the LTO set: code built
 # for AVX must not be merged into code that runs on any x86-64.
+# (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 gather intrinsics.)
+set(PGACCS_KERNEL_WARNINGS "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(PGACCS_KERNEL_WARNINGS "-Wno-maybe-uninitialized")
+endif()
 function(pgaccs_lane_kernel isa)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/batch_kernel_${isa}.cpp TARGET_DIRECTORY pgaccs_core
-                              PROPERTIES COMPILE_OPTIONS "${ARGN};-ffp-contract=off;-Wno-maybe-uninitialized")
+                              PROPERTIES COMPILE_OPTIONS "${ARGN};-ffp-contract=off;${PGACCS_KERNEL_WARNINGS}")
 endfunction()
-# (-Wno-maybe-uninitialized: GCC 12 warns inside its own AVX-512 gather intrinsics.)
 pgaccs_lane_kernel(avx512 -mavx512f -mavx512cd -mavx512dq -mavx512bw)
 pgaccs_lane_kernel(avx2 -mavx2)
 pgaccs_lane_kernel(sse2)
