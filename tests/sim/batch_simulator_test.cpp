@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -82,6 +84,35 @@ TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructio
       EXPECT_GT(batch.lane_steps(), 20 * batch.scalar_steps()) << isa << " dt " << dt;
     }
   }
+}
+
+// Every car of the library, each with its own batch of random trips (PGACCS_BATCH_CARS a car,
+// default 9; the note gives the longer run), at a time step drawn per car.
+TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
+  const char* env = std::getenv("PGACCS_BATCH_CARS");
+  const std::size_t per_car = env ? static_cast<std::size_t>(std::max(1, std::atoi(env))) : 9;
+  int vehicles = 0;
+  Random rng(20261223);
+  for (const auto& e : fs::directory_iterator(test::repo_path("vehicles"))) {
+    // (base_*.toml hold what the cars extend, not a car.)
+    if (e.path().extension() != ".toml" || e.path().stem().string().rfind("base_", 0) == 0) continue;
+    const VehicleParams car = load_vehicle_file(e.path().string(), nullptr);
+    std::vector<Scenario> cars = random_trips(rng.index(1u << 30), per_car);
+    const double dt = std::array<double, 4>{0.005, 0.01, 0.02, 0.05}[rng.index(4)];
+    for (Scenario& s : cars) {
+      s.vehicle = car;
+      s.dt_s = dt;
+      s.name = car.name + " " + s.name;
+    }
+    const std::vector<std::string> alone = summaries_alone(cars);
+    BatchSimulator batch(cars);
+    batch.run();
+    const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
+    EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
+    expect_summaries(batch, alone, car.name + " dt " + std::to_string(dt));
+    ++vehicles;
+  }
+  EXPECT_GE(vehicles, 8);
 }
 
 TEST(BatchSimulator, EveryShippedScenarioAloneOrInLanesGivesItsOwnSummary) {
