@@ -121,8 +121,8 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
         xsimd::select(drive, lane_clamp(drive_force_N(body, load, accel_cmd), T(0.0), T(m.grip_N)), T(0.0));
     const T brake_demand_N = xsimd::select(brake, lane_min(brake_force_N(body, load, accel_cmd), T(m.grip_N)), T(0.0));
     const T motor_wheel_demand_N = veh.brakes.strategy == BrakeStrategy::RegenFirst
-                                       ? xsimd::select(drive, drive_demand_N, T(-brake_demand_N))
-                                       : drive_demand_N;
+                                       ? xsimd::select(drive, drive_demand_N, xsimd::select(brake, T(-brake_demand_N), T(0.0)))
+                                       : drive_demand_N;  // (a slide's demand is +0, as the Simulator's)
     ShiftClocksOf<T> clocks{in(L.time_in_gear_s), in(L.time_since_decision_s), in(L.demand_time_s), in(L.demand_sign)};
     T gear = in(L.gear), ratio = in(L.overall_ratio), eta = in(L.gear_efficiency);
     M shifted(false);
