@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 
 #include "pgaccs/io/output.h"
+#include "pgaccs/opt/fitness_pool.h"
 #include "pgaccs/units.h"
 
 namespace pgaccs {
@@ -135,28 +137,41 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
   const auto grid_trips = static_cast<std::size_t>(s.grid.evaluations);
   if (progress) progress(grid_trips, grid_trips + jobs.size() * budget);
   s.runs.resize(jobs.size());
-  parallel_for(jobs.size(), c.igpso.threads, [&](std::size_t index) {
-    const auto& [algo, seed] = jobs[index];
-    OptimizerRun run;
-    if (algo == "igpso") {
-      IgpsoParams p = c.igpso;
-      p.seed = seed;
-      p.threads = 1;
-      const IgpsoResult ig = igpso_minimize(f, c.problem.box, p);
-      run = {"igpso", seed, ig.best_point, ig.best_fitness, ig.evaluations, {}};
-      // Best so far per evaluation; IGPSO's steps once per iteration.
-      long long done = 0;
-      for (const IgpsoIteration& it : ig.history) {
-        for (long long k = done; k < it.evaluations; ++k) run.best_so_far.push_back(it.best_fitness);
-        done = it.evaluations;
-      }
-    } else {
-      run = run_pagmo(algo, f, c.problem.box, c.igpso.swarm_size, c.igpso.iterations - 1, seed);
+  std::vector<std::size_t> igpso_jobs, pagmo_jobs;
+  for (std::size_t k = 0; k < jobs.size(); ++k) (jobs[k].first == "igpso" ? igpso_jobs : pagmo_jobs).push_back(k);
+  std::mutex progress_mutex;
+  std::size_t jobs_done = 0;
+  auto one_more = [&](std::size_t, std::size_t) {
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++jobs_done;
+    if (progress) progress(grid_trips + jobs_done * budget, grid_trips + jobs.size() * budget);
+  };
+  // IGPSO evaluates a swarm at a time, in the lanes: one run a thread.
+  parallel_for(igpso_jobs.size(), c.igpso.threads, [&](std::size_t i) {
+    const std::size_t index = igpso_jobs[i];
+    IgpsoParams p = c.igpso;
+    p.seed = jobs[index].second;
+    p.threads = 1;
+    const IgpsoResult ig = igpso_minimize(f, c.problem.box, p);
+    OptimizerRun run{"igpso", p.seed, ig.best_point, ig.best_fitness, ig.evaluations, {}};
+    // Best so far per evaluation; IGPSO's steps once per iteration.
+    long long done = 0;
+    for (const IgpsoIteration& it : ig.history) {
+      for (long long k = done; k < it.evaluations; ++k) run.best_so_far.push_back(it.best_fitness);
+      done = it.evaluations;
     }
     s.runs[index] = std::move(run);
-  }, [&](std::size_t done, std::size_t all) {
-    if (progress) progress(grid_trips + done * budget, grid_trips + all * budget);
-  });
+  }, one_more);
+  // pagmo2's algorithms ask for one point at a time: all their runs at once, each on its own
+  // thread, their points evaluated together in the lanes (opt/fitness_pool.h). Each run's outcome
+  // is what it is alone.
+  FitnessPool pool(f, worker_count(c.igpso.threads));
+  const Fitness pooled = pool.caller();
+  run_pooled(pool, pagmo_jobs.size(), [&](std::size_t i) {
+    const std::size_t index = pagmo_jobs[i];
+    const auto& [algo, seed] = jobs[index];
+    s.runs[index] = run_pagmo(algo, pooled, c.problem.box, c.igpso.swarm_size, c.igpso.iterations - 1, seed);
+  }, one_more);
   return s;
 }
 

@@ -17,8 +17,10 @@ void Box::clamp(Point& x) const noexcept {
   for (std::size_t d = 0; d < x.size(); ++d) x[d] = std::clamp(x[d], lower[d], upper[d]);
 }
 
+int worker_count(int threads) noexcept { return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency()); }
+
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
-  const int workers = threads > 0 ? threads : tbb::info::default_concurrency();
+  const int workers = worker_count(threads);
   if (workers <= 1 || n <= 1) {
     for (std::size_t i = 0; i < n; ++i) body(i);
     return;
@@ -58,8 +60,7 @@ std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& x
     return out;
   }
   // One share per thread (each a batch), none above kFitnessBatch points.
-  const std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads)
-                                          : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
+  const auto workers = static_cast<std::size_t>(worker_count(threads));
   const std::size_t share = std::min(kFitnessBatch, (xs.size() + workers - 1) / workers);
   const std::size_t shares = (xs.size() + share - 1) / share;
   parallel_for(shares, threads, [&](std::size_t k) {

@@ -44,6 +44,9 @@ class Fitness {
   Many many_;
 };
 
+/// The threads a `threads` setting means: itself if > 0, else all cores.
+[[nodiscard]] int worker_count(int threads) noexcept;
+
 /// Runs body(0) .. body(n - 1) on `threads` threads (<= 0: all cores), each index once. The first
 /// exception thrown by a body is rethrown after all threads finish.
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
