@@ -23,27 +23,17 @@ bool evenly_spaced(const std::vector<double>& g) {
 // to the grid.
 void LossMap::locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i,
                      double& f) noexcept {
+  double k = 0.0;
   if (uniform) {
-    double k = 0.0;
     locate_even(a, x, k, f);
-    // k is a whole number in [0, last cell]: signed conversions are one instruction.
-    i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(k));
+  } else if (!at_edge(a, x, k, f)) {
+    i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
+    i = std::min(i, a.last_cell);
+    f = (x - g[i]) / (g[i + 1] - g[i]);
     return;
   }
-  const std::size_t last = a.last_cell;
-  if (x <= a.front) {
-    i = 0;
-    f = 0.0;
-    return;
-  }
-  if (x >= a.back) {
-    i = last;
-    f = 1.0;
-    return;
-  }
-  i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
-  i = std::min(i, last);
-  f = (x - g[i]) / (g[i + 1] - g[i]);
+  // k is a whole number in [0, last cell]: signed conversions are one instruction.
+  i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(k));
 }
 
 LossMap::LossMap(std::vector<double> torque_Nm, std::vector<double> speed_radps,

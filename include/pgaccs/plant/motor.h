@@ -135,6 +135,20 @@ class LossMap {
     double last_cell_index = 0.0;  // last_cell as a double: no unsigned conversion in the step
   };
   static void locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i, double& f) noexcept;
+  // At or beyond an end of the axis: its end cell and fraction (0 or 1), and true.
+  static bool at_edge(const Axis& a, double x, double& i, double& f) noexcept {
+    if (x <= a.front) {
+      i = 0.0;
+      f = 0.0;
+      return true;
+    }
+    if (x >= a.back) {
+      i = a.last_cell_index;
+      f = 1.0;
+      return true;
+    }
+    return false;
+  }
   // The cell (as a whole number) and the fraction on an evenly spaced axis, clamped to it.
   template <class T>
   static void locate_even(const Axis& a, T x, T& i, T& f) noexcept;
@@ -242,16 +256,7 @@ template <class T>
 void LossMap::locate_even(const Axis& a, T x, T& i, T& f) noexcept {
   const T last(a.last_cell_index);
   if constexpr (std::is_same_v<T, double>) {  // one car: the edges are branches
-    if (x <= a.front) {
-      i = 0.0;
-      f = 0.0;
-      return;
-    }
-    if (x >= a.back) {
-      i = last;
-      f = 1.0;
-      return;
-    }
+    if (at_edge(a, x, i, f)) return;
   }
   const MaskOf<T> below = x <= a.front, above = x >= a.back;
   if (!LaneOps<T>::any(below || above)) {  // inside the grid (as a step almost always is)
