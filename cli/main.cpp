@@ -31,6 +31,7 @@
 #include "pgaccs/io/provenance.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/io/sweep_file.h"
+#include "pgaccs/sim/batch_simulator.h"
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/version.h"
 #include "progress.h"
@@ -770,6 +771,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    BatchSimulator::check_environment();
     if (*run) {
       InputRecord record;
       const LoadedScenario loaded = load_scenario_file(scenario_path);

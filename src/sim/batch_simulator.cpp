@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +13,7 @@
 #include <utility>
 
 #include "batch_state.h"
+#include "pgaccs/io/errors.h"
 #include "pgaccs/plant/tyre.h"
 
 namespace pgaccs {
@@ -39,14 +41,20 @@ bool supported(const InstructionSet& isa) noexcept {
   return true;  // every x86-64 has SSE2
 }
 
-// The widest this machine has, or PGACCS_SIMD (avx512, avx2, sse2) if set and supported: every
-// path gives the same bits, and the tests run each.
+constexpr std::array<const InstructionSet*, 3> kWidestFirst{&kAvx512, &kAvx2, &kSse2};
+
+// The widest this machine has, or PGACCS_SIMD (avx512, avx2, sse2) if it has that, else the widest
+// it has below it: every path gives the same bits, and the tests run each.
 const InstructionSet* detected() noexcept {
   static const InstructionSet* isa = [] {
-    const char* forced = std::getenv("PGACCS_SIMD");
-    for (const InstructionSet* c : {&kAvx512, &kAvx2, &kSse2}) {
-      if (forced && std::strcmp(forced, c->name) != 0) continue;
-      if (supported(*c)) return c;
+    std::size_t from = 0;
+    if (const char* forced = std::getenv("PGACCS_SIMD")) {
+      for (std::size_t k = 0; k < kWidestFirst.size(); ++k) {
+        if (std::strcmp(forced, kWidestFirst[k]->name) == 0) from = k;
+      }
+    }
+    for (std::size_t k = from; k < kWidestFirst.size(); ++k) {
+      if (supported(*kWidestFirst[k])) return kWidestFirst[k];
     }
     return &kSse2;
   }();
@@ -148,8 +156,19 @@ std::string BatchSimulator::why_not_in_lanes(const Scenario& s, const Scenario& 
 
 const char* BatchSimulator::instruction_set() noexcept { return chosen().name; }
 
+void BatchSimulator::check_environment() {
+  const char* forced = std::getenv("PGACCS_SIMD");
+  if (!forced) return;
+  for (const InstructionSet* c : kWidestFirst) {
+    if (std::strcmp(forced, c->name) == 0) return;
+  }
+  throw InputError(fmt::format("environment: PGACCS_SIMD = \"{}\" must be one of avx512, avx2, sse2 (or unset: the "
+                               "widest instruction set this machine has)",
+                               forced));
+}
+
 bool BatchSimulator::use_instruction_set(const std::string& name) noexcept {
-  for (const InstructionSet* c : {&kAvx512, &kAvx2, &kSse2}) {
+  for (const InstructionSet* c : kWidestFirst) {
     if (name == c->name && supported(*c)) {
       g_isa.store(c, std::memory_order_relaxed);
       return true;

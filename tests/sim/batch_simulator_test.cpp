@@ -8,9 +8,12 @@
 #include <array>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
+#include "pgaccs/io/errors.h"
 #include "pgaccs/opt/pulse_glide_problem.h"
 #include "pgaccs/opt/search_space.h"
 #include "pgaccs/sim/batch_simulator.h"
@@ -171,6 +174,32 @@ TEST(BatchSimulator, PulseGlideFitnessInLanesIsTheSingleTripsOverTheSearchBox) {
     EXPECT_EQ(evaluate_batch(f, xs, 1), evaluate_batch(f, xs, 2));
     EXPECT_EQ(evaluate_batch(f, xs, 1)[7], evaluate_pulse_glide(p, xs[7][0], xs[7][1]).fitness);
   }
+}
+
+// A misspelt PGACCS_SIMD is refused (exit 2, naming the setting and what it may be), not taken
+// for the default.
+TEST(BatchSimulator, AnUnknownInstructionSetSettingIsRefused) {
+  const std::string err = testing::TempDir() + "pgaccs_simd_err.txt";
+  ASSERT_EQ(setenv("PGACCS_SIMD", "avx1024", 1), 0);
+  const int code = test::run_cli_argv({"vehicles"}, err);
+  unsetenv("PGACCS_SIMD");
+  EXPECT_EQ(code, 2);
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("PGACCS_SIMD = \"avx1024\" must be one of avx512, avx2, sse2"), std::string::npos) << text;
+  EXPECT_THROW(
+      {
+        setenv("PGACCS_SIMD", "avx1024", 1);
+        try {
+          BatchSimulator::check_environment();
+        } catch (...) {
+          unsetenv("PGACCS_SIMD");
+          throw;
+        }
+      },
+      InputError);
+  EXPECT_EQ(std::getenv("PGACCS_SIMD"), nullptr);
+  BatchSimulator::check_environment();  // unset: fine
 }
 
 }  // namespace
