@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/opt/baselines.h"
 #include "pgaccs/opt/igpso.h"
@@ -153,10 +154,11 @@ std::string real_car_png_csv(const std::vector<RealCarPngRow>& rows) {
   // A band not computed is an empty cell, not a number.
   auto cell = [](double x, const char* format) { return std::isnan(x) ? std::string() : fmt::format(fmt::runtime(format), x); };
   for (const RealCarPngRow& r : rows) {
-    out += fmt::format("{},{:.0f},{},{},{:.4f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{},{},{},{}\n", r.vehicle, r.speed_kmh,
-                       glide_motor_state_name(r.state), r.optimizer, r.pulse_accel_mps2, r.glide_accel_mps2,
-                       r.png_Wh_per_km, r.cc_Wh_per_km, r.cycle_average_saving_percent,
-                       r.corrected_energy_saving_percent, r.glide_execution, cell(r.band_drag_low_W, "{:.0f}"),
+    // (A mixed glide's execution, "mixed: 89 % slide, 11 % drive, 0 % brake", holds commas.)
+    out += fmt::format("{},{:.0f},{},{},{:.4f},{:.4f},{:.2f},{:.2f},{:.2f},{:.2f},{},{},{},{},{},{}\n", csv_cell(r.vehicle),
+                       r.speed_kmh, glide_motor_state_name(r.state), csv_cell(r.optimizer), r.pulse_accel_mps2,
+                       r.glide_accel_mps2, r.png_Wh_per_km, r.cc_Wh_per_km, r.cycle_average_saving_percent,
+                       r.corrected_energy_saving_percent, csv_cell(r.glide_execution), cell(r.band_drag_low_W, "{:.0f}"),
                        cell(r.band_drag_high_W, "{:.0f}"), cell(r.band_standing_high_W, "{:.0f}"),
                        cell(r.band_low_saving_percent, "{:.2f}"), cell(r.band_high_saving_percent, "{:.2f}"));
   }

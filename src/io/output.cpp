@@ -163,6 +163,16 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+std::string csv_cell(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
 void append_fixed(std::string& out, double v, int decimals) {
   // std::to_chars is correctly rounded, as fmt's "{:.Nf}" is: the same characters (the test
   // holds this over a population of values) at half the cost, which a trace of a long run

@@ -42,6 +42,10 @@ void write_file_atomically(const std::string& path, const std::string& content);
 /// what is not a finite number).
 void append_fixed(std::string& out, double v, int decimals);
 
+/// A text cell of a CSV row as RFC 4180 writes it: as it is, or in double quotes (inner quotes
+/// doubled) when it holds a comma, a quote or a line break.
+[[nodiscard]] std::string csv_cell(const std::string& text);
+
 /// The CSV header and a row for each of `trace` (columns documented in docs/outputs.md). Which steps
 /// a trace keeps is RunOptions::trace_every's one rule, applied as it runs.
 [[nodiscard]] std::string trace_csv(const std::vector<TraceRow>& trace);
