@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <numeric>
 
 #include "pgaccs/io/output.h"
@@ -139,12 +138,9 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
   s.runs.resize(jobs.size());
   std::vector<std::size_t> igpso_jobs, pagmo_jobs;
   for (std::size_t k = 0; k < jobs.size(); ++k) (jobs[k].first == "igpso" ? igpso_jobs : pagmo_jobs).push_back(k);
-  std::mutex progress_mutex;
-  std::size_t jobs_done = 0;
-  auto one_more = [&](std::size_t, std::size_t) {
-    const std::lock_guard<std::mutex> lock(progress_mutex);
-    ++jobs_done;
-    if (progress) progress(grid_trips + jobs_done * budget, grid_trips + jobs.size() * budget);
+  // Runs done so far, the IGPSO runs first (each phase tells its own count, one call at a time).
+  auto runs_done = [&](std::size_t done) {
+    if (progress) progress(grid_trips + done * budget, grid_trips + jobs.size() * budget);
   };
   // IGPSO evaluates a swarm at a time, in the lanes: one run a thread.
   parallel_for(igpso_jobs.size(), c.igpso.threads, [&](std::size_t i) {
@@ -161,7 +157,7 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
       done = it.evaluations;
     }
     s.runs[index] = std::move(run);
-  }, one_more);
+  }, [&](std::size_t done, std::size_t) { runs_done(done); });
   // pagmo2's algorithms ask for one point at a time: all their runs at once, each on its own
   // thread, their points evaluated together in the lanes (opt/fitness_pool.h). Each run's outcome
   // is what it is alone.
@@ -171,7 +167,7 @@ BaselineStudy run_baseline_study(const OptimizeConfig& c, int seeds,
     const std::size_t index = pagmo_jobs[i];
     const auto& [algo, seed] = jobs[index];
     s.runs[index] = run_pagmo(algo, pooled, c.problem.box, c.igpso.swarm_size, c.igpso.iterations - 1, seed);
-  }, one_more);
+  }, [&](std::size_t done, std::size_t) { runs_done(igpso_jobs.size() + done); });
   return s;
 }
 

@@ -19,21 +19,15 @@ bool evenly_spaced(const std::vector<double>& g) {
 
 }  // namespace
 
-// Cell index i and fraction f of x on the grid g (whose ends, spacing and last cell are a), clamped
-// to the grid.
-void LossMap::locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i,
-                     double& f) noexcept {
+void LossMap::locate_uneven(const std::vector<double>& g, const Axis& a, double x, std::size_t& i, double& f) noexcept {
   double k = 0.0;
-  if (uniform) {
-    locate_even(a, x, k, f);
-  } else if (!at_edge(a, x, k, f)) {
-    i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
-    i = std::min(i, a.last_cell);
-    f = (x - g[i]) / (g[i + 1] - g[i]);
+  if (at_edge(a, x, k, f)) {
+    i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(k));
     return;
   }
-  // k is a whole number in [0, last cell]: signed conversions are one instruction.
-  i = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(k));
+  i = static_cast<std::size_t>(std::upper_bound(g.begin(), g.end(), x) - g.begin()) - 1;
+  i = std::min(i, a.last_cell);
+  f = (x - g[i]) / (g[i + 1] - g[i]);
 }
 
 LossMap::LossMap(std::vector<double> torque_Nm, std::vector<double> speed_radps,
@@ -166,12 +160,9 @@ double LossMap::loss_W(double torque_Nm, double speed_radps) const noexcept {
   if (uniform_) return loss_even<double>(torque_Nm, speed_radps);
   std::size_t i = 0, j = 0;
   double ft = 0.0, fw = 0.0;
-  locate(torque_, torque_axis_, uniform_, torque_Nm, i, ft);
-  locate(speed_, speed_axis_, uniform_, speed_radps, j, fw);
-  const std::size_t n = speed_.size();
-  const double* row0 = &loss_[i * n + j];
-  const double* row1 = row0 + n;
-  return blend(row0[0], row0[1], row1[0], row1[1], ft, fw);
+  locate_uneven(torque_, torque_axis_, torque_Nm, i, ft);
+  locate_uneven(speed_, speed_axis_, speed_radps, j, fw);
+  return blend_at(i, j, ft, fw);
 }
 
 double torque_limit_Nm(const MotorParams& p, double speed_radps) noexcept { return torque_limit_of(p, speed_radps); }

@@ -176,7 +176,6 @@ bool BatchSimulator::use_instruction_set(const std::string& name) noexcept {
   }
   return false;
 }
-std::size_t BatchSimulator::lane_width() noexcept { return chosen().width; }
 
 BatchSimulator::BatchSimulator(std::vector<Scenario> cars) : lanes_(std::make_unique<BatchLanes>()) {
   cars_.reserve(cars.size());

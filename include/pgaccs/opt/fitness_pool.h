@@ -31,7 +31,7 @@ class FitnessPool {
   /// f(x), evaluated with the points other runs wait on.
   double operator()(const Point& x);
 
-  /// Batches evaluated so far and the points in them (how well the pool batched).
+  /// Batches evaluated and the points in them (how well the pool batched; read once the runs are done).
   [[nodiscard]] long long batches() const noexcept { return batches_; }
   [[nodiscard]] long long points() const noexcept { return points_; }
 

@@ -134,7 +134,8 @@ class LossMap {
     std::size_t last_cell = 0;
     double last_cell_index = 0.0;  // last_cell as a double: no unsigned conversion in the step
   };
-  static void locate(const std::vector<double>& g, const Axis& a, bool uniform, double x, std::size_t& i, double& f) noexcept;
+  // The cell and the fraction on an uneven axis g (a search), clamped to it.
+  static void locate_uneven(const std::vector<double>& g, const Axis& a, double x, std::size_t& i, double& f) noexcept;
   // At or beyond an end of the axis: its end cell and fraction (0 or 1), and true.
   static bool at_edge(const Axis& a, double x, double& i, double& f) noexcept {
     if (x <= a.front) {
@@ -154,6 +155,12 @@ class LossMap {
   static void locate_even(const Axis& a, T x, T& i, T& f) noexcept;
   template <class T>
   [[nodiscard]] T loss_even(T torque_Nm, T speed_radps) const noexcept;
+  // One car: bilinear in the cell whose low corner is (torque i, speed j).
+  [[nodiscard]] double blend_at(std::size_t i, std::size_t j, double f_torque, double f_speed) const noexcept {
+    const std::size_t row = speed_.size();
+    const double* c = &loss_[i * row + j];
+    return blend(c[0], c[1], c[row], c[row + 1], f_torque, f_speed);
+  }
   // Bilinear between the cell's four corners.
   template <class T>
   [[nodiscard]] static T blend(T l00, T l01, T l10, T l11, T f_torque, T f_speed) noexcept {
@@ -161,7 +168,6 @@ class LossMap {
     const T hi = l10 + f_speed * (l11 - l10);
     return lo + f_torque * (hi - lo);
   }
-  friend class LossMapTestAccess;
   std::vector<double> torque_, speed_, loss_;
   double row_length_ = 0.0;  // speed_.size() as a double (the table's row stride)
   bool uniform_ = false;  // both grids evenly spaced: O(1) cell lookup
@@ -277,11 +283,10 @@ T LossMap::loss_even(T torque_Nm, T speed_radps) const noexcept {
   locate_even(torque_axis_, torque_Nm, i, ft);
   locate_even(speed_axis_, speed_radps, j, fw);
   if constexpr (std::is_same_v<T, double>) {
-    // One car: the cell's corners by integer arithmetic (shorter than through doubles).
-    const std::size_t row = speed_.size();
-    const double* c = &loss_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i)) * row +
-                             static_cast<std::size_t>(static_cast<std::ptrdiff_t>(j))];
-    return blend(c[0], c[1], c[row], c[row + 1], ft, fw);
+    // One car: the cell's corners by integer arithmetic (shorter than through doubles). i and j
+    // are whole numbers in [0, last cell]: signed conversions are one instruction.
+    return blend_at(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i)),
+                    static_cast<std::size_t>(static_cast<std::ptrdiff_t>(j)), ft, fw);
   }
   const double n = row_length_;
   const T at = i * n + j;

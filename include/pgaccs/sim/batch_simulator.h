@@ -63,8 +63,6 @@ class BatchSimulator {
   /// Makes later batches use this instruction set ("avx512", "avx2", "sse2") if the machine has it;
   /// false (and no change) if not. For tests and comparisons: every set gives the same bits.
   static bool use_instruction_set(const std::string& name) noexcept;
-  /// Lanes per register on this machine (8, 4 or 2).
-  [[nodiscard]] static std::size_t lane_width() noexcept;
 
  private:
   void load_lane(std::size_t lane);   // the lane's Simulator's state into the lanes
