@@ -69,8 +69,8 @@ const InstructionSet& chosen() noexcept {
 }
 
 // Everything the lanes' step reads from the batch's first car rather than from each lane: cars
-// share lanes only when these are the same.
-std::vector<double> shared_parameters(const Scenario& s) {
+// share lanes only when these are the same (the scalars here, the tables in same_tables).
+std::vector<double> shared_scalars(const Scenario& s) {
   const VehicleParams& v = s.vehicle;
   const VehicleBodyParams& b = v.body;
   const RoadLoadParams& rl = b.road_load;
@@ -117,13 +117,25 @@ std::vector<double> shared_parameters(const Scenario& s) {
                      static_cast<double>(sh.strategy), sh.min_dwell_s, sh.min_demand_time_s,
                      sh.shift_when_starved ? 1.0 : 0.0, sh.efficiency_hysteresis, static_cast<double>(sh.fixed_gear),
                      v.gearbox.final_drive_ratio});
-  for (const std::vector<double>* t : {&v.gearbox.ratios, &v.gearbox.efficiencies, &m.losses.torque_grid_Nm(), &m.losses.speed_grid_radps(),
-                                       &m.losses.loss_table_W(), &m.spin_losses.table_W()}) {
-    p.push_back(static_cast<double>(t->size()));
-    p.insert(p.end(), t->begin(), t->end());
-  }
   return p;
 }
+
+// The tables, compared where they are (a loss map's is tens of kB: not copied to compare).
+bool same_tables(const Scenario& a, const Scenario& b) {
+  auto tables = [](const Scenario& s) {
+    const VehicleParams& v = s.vehicle;
+    const MotorParams& m = v.motor;
+    return std::array<const std::vector<double>*, 6>{&v.gearbox.ratios, &v.gearbox.efficiencies, &m.losses.torque_grid_Nm(),
+                                                     &m.losses.speed_grid_radps(), &m.losses.loss_table_W(), &m.spin_losses.table_W()};
+  };
+  const auto ta = tables(a), tb = tables(b);
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    if (*ta[k] != *tb[k]) return false;
+  }
+  return true;
+}
+
+bool share_lanes(const Scenario& a, const Scenario& b) { return shared_scalars(a) == shared_scalars(b) && same_tables(a, b); }
 
 // The free-road class the lanes' step covers (its own conditions, whatever the batch).
 std::string outside_lanes(const Scenario& s) {
@@ -148,7 +160,7 @@ std::string outside_lanes(const Scenario& s) {
 std::string BatchSimulator::why_not_in_lanes(const Scenario& s, const Scenario& first) {
   std::string own = outside_lanes(s);
   if (!own.empty()) return own;
-  if (&s != &first && shared_parameters(s) != shared_parameters(first)) {
+  if (&s != &first && !share_lanes(s, first)) {
     return "its car, step or controller differs from the batch's first";
   }
   return {};
