@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "pgaccs/io/output.h"
 #include "pgaccs/opt/search_space.h"
 #include "pgaccs/units.h"
 
@@ -247,13 +248,14 @@ std::string maneuvers_csv(const std::vector<ManeuverResult>& results) {
       "verdict\n";
   for (const ManeuverResult& r : results) {
     const std::string need = std::isfinite(r.threat.needed_decel_mps2) ? num(r.threat.needed_decel_mps2, "{:.3f}") : "inf";
-    out += fmt::format("{},\"{}\",{},{},{},{},{},{:d},{},{},{},{},{},{},{},{},\"{}\"\n", r.name, r.file.expect.source,
+    // (Names, sources and verdicts are free text: a comma or quote in them stays inside its cell.)
+    out += fmt::format("{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},{},{},{}\n", csv_cell(r.name), csv_cell(r.file.expect.source),
                        r.threat.inside() ? "inside" : "beyond", r.threat.any ? need : "0",
                        num(r.threat.authority_decel_mps2, "{:.3f}"), num(r.threat.start_time_s), r.pass ? "pass" : "fail",
                        r.acc.contact, num(r.acc.min_gap_m, "{:.3f}"), num(r.acc.min_ttc_s, "{:.3f}"),
                        num(mps_to_kmh(r.acc.impact_speed_mps)), num(r.acc.rest_gap_m, "{:.3f}"),
                        num(r.warning.warning_lead_time_s, "{:.3f}"), num(mps_to_kmh(r.driver.impact_speed_mps)),
-                       num(mps_to_kmh(r.aeb.impact_speed_mps)), num(mps_to_kmh(r.all.impact_speed_mps)), r.verdict);
+                       num(mps_to_kmh(r.aeb.impact_speed_mps)), num(mps_to_kmh(r.all.impact_speed_mps)), csv_cell(r.verdict));
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/output.h"
 #include "pgaccs/io/paths.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/opt/search_space.h"
@@ -268,14 +269,14 @@ std::string random_maneuvers_csv(const std::vector<RandomManeuverResult>& result
                     "contact_all_layers,impact_all_layers_kmh,verdict\n";
   for (const RandomManeuverResult& r : results) {
     const bool inside = r.threat.inside();
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},{},\"{}\"\n", r.index, r.maneuver_class,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{:d},{},{},{},{},{},{},{},{}\n", r.index, r.maneuver_class,
                        inside ? "inside" : "beyond",
                        r.threat.any ? (std::isfinite(r.threat.needed_decel_mps2) ? num(r.threat.needed_decel_mps2) : "inf") : "0",
                        num(r.threat.authority_decel_mps2), num(r.threat.start_time_s), num(r.threat.gap_m),
                        num(mps_to_kmh(r.threat.ego_speed_mps)), r.pass ? "pass" : "fail", r.acc.contact,
                        num(mps_to_kmh(r.acc.impact_speed_mps), "{:.2f}"), num(r.acc.min_gap_m), num(r.car_jerk.max_mps3, "{:.1f}"), num(r.car_jerk.excess_mps3, "{:.2f}"),
                        inside ? "" : (r.all.warned ? "1" : "0"), inside ? "" : (r.all.contact ? "1" : "0"),
-                       inside ? "" : num(mps_to_kmh(r.all.impact_speed_mps), "{:.2f}"), r.verdict);
+                       inside ? "" : num(mps_to_kmh(r.all.impact_speed_mps), "{:.2f}"), csv_cell(r.verdict));
   }
   return out;
 }

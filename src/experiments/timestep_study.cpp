@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pgaccs/io/errors.h"
+#include "pgaccs/io/output.h"
 #include "pgaccs/sim/simulator.h"
 
 namespace pgaccs {
@@ -86,7 +87,7 @@ std::string timestep_csv(const std::vector<TimestepRow>& rows) {
       "scenario,dt_s,steps,distance_m,end_speed_kmh,gear_shifts,battery_net_Wh,wh_per_km,soc_cost,energy_error_percent,soc_cost_error_percent,"
       "distance_error_percent,cycle_tolerance_violation_s,seconds_per_run,steps_per_second\n";
   for (const TimestepRow& r : rows) {
-    out += fmt::format("{},{},{},{:.3f},{:.3f},{},{:.6f},{:.6f},{:.8f},{:.4f},{:.4f},{:.4f},{:.2f},{:.5f},{:.0f}\n", r.scenario, r.dt_s,
+    out += fmt::format("{},{},{},{:.3f},{:.3f},{},{:.6f},{:.6f},{:.8f},{:.4f},{:.4f},{:.4f},{:.2f},{:.5f},{:.0f}\n", csv_cell(r.scenario), r.dt_s,
                        r.steps, r.distance_m, r.end_speed_kmh, r.gear_shifts, r.battery_net_Wh, r.wh_per_km, r.soc_cost, r.energy_error_percent,
                        r.soc_cost_error_percent, r.distance_error_percent, r.cycle_tolerance_violation_s,
                        r.seconds_per_run, r.steps_per_second);
