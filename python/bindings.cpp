@@ -89,6 +89,16 @@ auto guarded(F f) {
   }
 }
 
+// The points a Dask task names, checked against the design (its batch is run together).
+std::vector<const SweepPoint*> chosen_points(const std::vector<SweepPoint>& points, const std::vector<int>& indices) {
+  std::vector<const SweepPoint*> chosen;
+  for (int i : indices) {
+    if (i < 0 || static_cast<std::size_t>(i) >= points.size()) throw InputError("sweep point index out of range");
+    chosen.push_back(&points[static_cast<std::size_t>(i)]);
+  }
+  return chosen;
+}
+
 std::string brakes_name(const Scenario& s) {
   return s.vehicle.brakes.strategy == BrakeStrategy::RegenFirst ? "regen_first" : "hydraulic_only";
 }
@@ -132,10 +142,7 @@ PYBIND11_MODULE(_pgaccs, m) {
           guarded([&] {
             py::gil_scoped_release release;
             const std::vector<SweepPoint> points = sweep_points(s);
-            for (int i : indices) {
-              if (i < 0 || static_cast<std::size_t>(i) >= points.size()) throw InputError("sweep point index out of range");
-              rows.push_back(run_sweep_point(s, points[static_cast<std::size_t>(i)]).dump());
-            }
+            for (const nlohmann::json& row : run_sweep_points(s, chosen_points(points, indices))) rows.push_back(row.dump());
             return 0;
           });
           return rows;
@@ -144,10 +151,7 @@ PYBIND11_MODULE(_pgaccs, m) {
           return guarded([&] {
             py::gil_scoped_release release;
             const std::vector<SweepPoint> points = sweep_points(s);
-            for (int i : indices) {
-              if (i < 0 || static_cast<std::size_t>(i) >= points.size()) throw InputError("sweep point index out of range");
-              write_sweep_point(s, out_dir, run_sweep_point(s, points[static_cast<std::size_t>(i)]));
-            }
+            for (const nlohmann::json& row : run_sweep_points(s, chosen_points(points, indices))) write_sweep_point(s, out_dir, row);
             return indices.size();
           });
         });

@@ -10,7 +10,8 @@
 The points and the table are pgaccs's own (the C++ core makes both), so a Dask run gives the same
 results.csv as `pgaccs sweep`, byte for byte. Points go to the workers in batches (`batch` points a
 task) so that scheduling costs little against the runs; a task whose worker dies is run again
-elsewhere (Dask's retries); every finished point is kept in DIR/points at once, so an interrupted
+elsewhere (Dask's retries); a task's points run together (in the batch engine's SIMD lanes where
+they can) and are kept in DIR/points as soon as the task is done, so an interrupted
 sweep resumes where it stopped. The workers need the sweep file, its base, the files they name and
 the output directory at the same paths (a shared file system, as on a cluster): each worker keeps
 the points it ran in DIR/points, and the client builds the table from them.

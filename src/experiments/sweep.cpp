@@ -21,6 +21,7 @@
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/io/toml_edit.h"
 #include "pgaccs/opt/search_space.h"
+#include "pgaccs/sim/batch_simulator.h"
 #include "pgaccs/sim/platoon.h"
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/units.h"
@@ -69,11 +70,7 @@ void flatten(const nlohmann::json& j, const std::string& prefix, nlohmann::json&
 std::string csv_cell(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) {
-    const std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
+    return csv_cell(v.get<std::string>());
   }
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
@@ -169,12 +166,41 @@ std::vector<SweepPoint> sweep_points(const SweepSpec& s) {
   return points;
 }
 
+namespace {
+
+nlohmann::json empty_row(const SweepPoint& p) {
+  return {{"point", p.index}, {"values", p.values}, {"figures", nlohmann::json::object()}};
+}
+
+Scenario point_scenario(const SweepSpec& s, const SweepPoint& p) {
+  return load_scenario_with_overrides(s.base_text, s.base_path, p.overrides(s)).scenario;
+}
+
+// A scenario point's figures from its run, and the per-point files asked for.
+void finish_scenario_row(const SweepSpec& s, const Scenario& sc, const RunResult& r, const SweepPoint& p,
+                         const std::string& dir, nlohmann::json& row) {
+  nlohmann::json summary = summary_json(r.summary);
+  flatten(summary, "", row["figures"]);
+  if (s.point_outputs && !dir.empty()) {
+    const std::string pdir = (fs::path(dir) / "points" / fmt::format("{:07d}", p.index)).string();
+    summary["scenario"] = scenario_json(sc);
+    if (s.point_traces) write_file_atomically((fs::path(pdir) / "trace.csv").string(), trace_csv(r.trace));
+    write_file_atomically((fs::path(pdir) / "summary.json").string(), summary.dump(2) + "\n");
+  }
+}
+
+// Points that want only their summary (a scenario, no trace, no string) can share SIMD lanes.
+bool in_lanes(const SweepSpec& s) {
+  return s.base_kind == SweepBase::Scenario && s.string_followers == 0 && !s.point_traces;
+}
+
+}  // namespace
+
 nlohmann::json run_sweep_point(const SweepSpec& s, const SweepPoint& p, const std::string& dir) {
-  nlohmann::json row{{"point", p.index}, {"values", p.values}, {"figures", nlohmann::json::object()}};
+  nlohmann::json row = empty_row(p);
   try {
-    const fs::path base(s.base_path);
     if (s.base_kind == SweepBase::Scenario) {
-      const Scenario sc = load_scenario_with_overrides(s.base_text, s.base_path, p.overrides(s)).scenario;
+      const Scenario sc = point_scenario(s, p);
       RunOptions ro;
       ro.record_trace = s.point_traces;
       RunResult r;
@@ -197,14 +223,7 @@ nlohmann::json run_sweep_point(const SweepSpec& s, const SweepPoint& p, const st
       } else {
         r = simulate(sc, ro);
       }
-      nlohmann::json summary = summary_json(r.summary);
-      flatten(summary, "", row["figures"]);
-      if (s.point_outputs && !dir.empty()) {
-        const std::string pdir = (fs::path(dir) / "points" / fmt::format("{:07d}", p.index)).string();
-        summary["scenario"] = scenario_json(sc);
-        if (s.point_traces) write_file_atomically((fs::path(pdir) / "trace.csv").string(), trace_csv(r.trace));
-        write_file_atomically((fs::path(pdir) / "summary.json").string(), summary.dump(2) + "\n");
-      }
+      finish_scenario_row(s, sc, r, p, dir, row);
     } else {
       OptimizeConfig c = load_optimize_text(s.base_text, s.base_path, p.overrides(s));
       c.igpso.threads = 1;  // the sweep is the parallel loop
@@ -215,6 +234,57 @@ nlohmann::json run_sweep_point(const SweepSpec& s, const SweepPoint& p, const st
     row["error"] = e.what();
   }
   return row;
+}
+
+std::vector<nlohmann::json> run_sweep_points(const SweepSpec& s, const std::vector<const SweepPoint*>& points,
+                                             const std::string& dir) {
+  std::vector<nlohmann::json> rows;
+  rows.reserve(points.size());
+  if (!in_lanes(s)) {
+    for (const SweepPoint* p : points) rows.push_back(run_sweep_point(s, *p, dir));
+    return rows;
+  }
+  // Each point's scenario; a refused one gets its error, as alone.
+  std::vector<Scenario> scenarios;
+  std::vector<std::size_t> row_of;  // scenario -> row
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    rows.push_back(empty_row(*points[k]));
+    try {
+      Scenario sc = point_scenario(s, *points[k]);
+      validate_scenario(sc);
+      scenarios.push_back(std::move(sc));
+      row_of.push_back(k);
+    } catch (const InputError& e) {
+      rows.back()["error"] = e.what();
+    }
+  }
+  // Points whose car, step and controller are the same share one batch (a speed or band axis);
+  // a point outside the lanes' class is a batch of its own and runs alone.
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& group) {
+      return BatchSimulator::why_not_in_lanes(scenarios[i], scenarios[group.front()]).empty();
+    });
+    if (g == groups.end()) {
+      groups.push_back({i});
+    } else {
+      g->push_back(i);
+    }
+  }
+  for (const std::vector<std::size_t>& group : groups) {
+    std::vector<Scenario> cars;
+    cars.reserve(group.size());
+    for (std::size_t i : group) cars.push_back(scenarios[i]);
+    BatchSimulator batch(std::move(cars));
+    batch.run();
+    for (std::size_t j = 0; j < group.size(); ++j) {
+      const std::size_t k = row_of[group[j]];
+      RunResult r;
+      r.summary = batch.car(j).summary();
+      finish_scenario_row(s, batch.car(j).scenario(), r, *points[k], dir, rows[k]);
+    }
+  }
+  return rows;
 }
 
 std::string sweep_results_csv(const SweepSpec& s, const std::vector<nlohmann::json>& rows) {
@@ -323,12 +393,22 @@ SweepOutcome run_sweep(const SweepSpec& s, const SweepOptions& o) {
   std::atomic<std::size_t> done{out.resumed};
   std::mutex report;
   if (o.progress) o.progress(done, points.size(), out.resumed);
-  parallel_for(pending.size(), o.threads, [&](std::size_t k) {
-    const std::size_t i = pending[k];
-    rows[i] = run_sweep_point(s, points[i], o.out_dir);
-    // Kept at once: a killed sweep loses at most the points running when it died.
-    write_sweep_point(s, o.out_dir, rows[i]);
-    const std::size_t n = ++done;
+  // The pending points in shares of at most kFitnessBatch, one share a thread at least: a share's
+  // points run together (in SIMD lanes where they can share them) and are kept when it is done.
+  const auto workers = static_cast<std::size_t>(worker_count(o.threads));
+  const std::size_t share = std::clamp<std::size_t>((pending.size() + workers - 1) / workers, 1, kFitnessBatch);
+  const std::size_t shares = (pending.size() + share - 1) / share;
+  parallel_for(shares, o.threads, [&](std::size_t k) {
+    std::vector<const SweepPoint*> mine;
+    for (std::size_t j = k * share; j < std::min(pending.size(), (k + 1) * share); ++j) mine.push_back(&points[pending[j]]);
+    std::vector<nlohmann::json> ran = run_sweep_points(s, mine, o.out_dir);
+    for (std::size_t j = 0; j < mine.size(); ++j) {
+      const std::size_t i = pending[k * share + j];
+      rows[i] = std::move(ran[j]);
+      // Kept at once: a killed sweep loses at most the shares running when it died.
+      write_sweep_point(s, o.out_dir, rows[i]);
+    }
+    const std::size_t n = done += mine.size();
     if (o.progress) {
       const std::lock_guard<std::mutex> lock(report);
       o.progress(n, points.size(), out.resumed);

@@ -33,6 +33,12 @@ struct SweepPoint {
 /// point's input is refused (the others still run). Optional per-point outputs go into `dir`.
 [[nodiscard]] nlohmann::json run_sweep_point(const SweepSpec& s, const SweepPoint& p, const std::string& dir = {});
 
+/// Runs several points: the rows run_sweep_point gives, one per point, in order. Scenario points
+/// that want only their summary run together in the batch engine's SIMD lanes (those that share
+/// a car, step and controller; docs/batch-engine.md), the others one by one.
+[[nodiscard]] std::vector<nlohmann::json> run_sweep_points(const SweepSpec& s, const std::vector<const SweepPoint*>& points,
+                                                           const std::string& dir = {});
+
 struct SweepOptions {
   std::string out_dir;
   int threads = 0;
