@@ -70,7 +70,7 @@ void flatten(const nlohmann::json& j, const std::string& prefix, nlohmann::json&
 std::string csv_cell(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) {
-    return csv_cell(v.get<std::string>());
+    return pgaccs::csv_cell(v.get<std::string>());  // (the text rule; unqualified, this would call itself)
   }
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -52,6 +53,10 @@ TEST(SweepPoints, TogetherEachPointGetsItsRowAlone) {
   }
   EXPECT_GT(errors, 0);  // the refused combinations are in the population
   EXPECT_LT(errors, 20);
+  // The table holds the errors' text (with its commas and quotes) one cell each.
+  const std::string csv = sweep_results_csv(s, together);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(points.size() + 1));
+  EXPECT_NE(csv.find("must be below"), std::string::npos);
   fs::remove_all(dir);
 }
 
