@@ -203,9 +203,12 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
   write_file_atomically(out_file(c.out_dir, "history.csv"), igpso_history_csv(r.igpso));
   write_file_atomically(out_file(c.out_dir, "population.csv"), igpso_population_csv(r.igpso));
   // The traces were kept every trace_every-th step as they ran (the same steps as `run --trace-every`).
-  write_file_atomically(out_file(c.out_dir, "png_trace.csv"), trace_csv(r.png_trace.trace));
-  write_file_atomically(out_file(c.out_dir, "cc_trace.csv"), trace_csv(r.cc_trace.trace));
-  if (r.imposed) write_file_atomically(out_file(c.out_dir, "imposed_trace.csv"), trace_csv(r.imposed_trace.trace));
+  // (Formatted at once on the cores there are: tens of thousands of rows each.)
+  const std::vector<std::pair<const char*, const std::vector<TraceRow>*>> traces{
+      {"png_trace.csv", &r.png_trace.trace}, {"cc_trace.csv", &r.cc_trace.trace}, {"imposed_trace.csv", &r.imposed_trace.trace}};
+  parallel_for(r.imposed ? 3 : 2, 0, [&](std::size_t k) {
+    write_file_atomically(out_file(c.out_dir, traces[k].first), trace_csv(*traces[k].second));
+  });
   write_file_atomically(out_file(c.out_dir, "result.json"), result_text);  // last
   finish_output_directory(out);
   if (!c.quiet) {

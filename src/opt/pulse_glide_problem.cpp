@@ -175,9 +175,15 @@ TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_ac
 PulseGlideComparison compare_with_cc(const Scenario& trip, double pulse_accel_mps2, double glide_accel_mps2,
                                      RunResult* png_trace, RunResult* cc_trace, int trace_every) {
   PulseGlideComparison c;
-  c.png = run_trip(with_pulse_glide(trip, pulse_accel_mps2, glide_accel_mps2), pulse_accel_mps2, glide_accel_mps2, png_trace,
-                   trace_every);
-  c.cc = run_trip(constant_speed_twin(trip), 0.0, 0.0, cc_trace, trace_every);
+  // The two trips at once, on two cores where there are two (each lands in its own slot).
+  parallel_for(2, 0, [&](std::size_t k) {
+    if (k == 0) {
+      c.png = run_trip(with_pulse_glide(trip, pulse_accel_mps2, glide_accel_mps2), pulse_accel_mps2, glide_accel_mps2,
+                       png_trace, trace_every);
+    } else {
+      c.cc = run_trip(constant_speed_twin(trip), 0.0, 0.0, cc_trace, trace_every);
+    }
+  });
   const double soc_png = c.png.summary.soc_cost(), soc_cc = c.cc.summary.soc_cost();
   const double e_png = c.png.summary.energy.battery_net_J(), e_cc = c.cc.summary.energy.battery_net_J();
   c.soc_saving_percent = 100.0 * (soc_cc - soc_png) / soc_cc;
