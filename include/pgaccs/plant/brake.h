@@ -76,14 +76,18 @@ template <class T, class Cut>
     const T wanted_Nm = motor_torque_for_wheel_Nm(T(-demand_N * wheel_radius_m), overall_ratio, efficiency);
     T torque = lane_max(wanted_Nm, T(-torque_cap));
     const T charge_limit_W = lane_select(soc >= 1.0, T(0.0), T(battery.charge_power_max_W)) + accessory_W;
-    const MaskOf<T> cut_here = regen && torque < 0.0 && electrical_power_of(motor, torque, w) < -charge_limit_W;
+    // The regen torque's electrical power, looked up once for both checks below (a torque < 0
+    // means a demand, so regen; elsewhere neither check asks for it).
+    T regen_W = lane_if(torque < 0.0, [&] { return electrical_power_of(motor, torque, w); }, [] { return T(0.0); });
+    const MaskOf<T> cut_here = regen && torque < 0.0 && regen_W < -charge_limit_W;
     if constexpr (std::is_same_v<T, double>) {
-      if (cut_here) torque = cut(torque, w, -charge_limit_W);
+      if (cut_here) {
+        torque = cut(torque, w, -charge_limit_W);
+        regen_W = torque < 0.0 ? electrical_power_of(motor, torque, w) : 0.0;
+      }
     }
     s.regen_power_limited = cut_here;
-    if (p.regen_only_when_net_charge) {
-      torque = lane_select(torque < 0.0 && electrical_power_of(motor, torque, w) >= 0.0, T(0.0), torque);
-    }
+    if (p.regen_only_when_net_charge) torque = lane_select(torque < 0.0 && regen_W >= 0.0, T(0.0), torque);
     s.motor_torque_Nm = lane_select(regen, torque, T(0.0));
     s.regen_force_N = lane_select(regen, T(-wheel_torque_Nm(torque, overall_ratio, efficiency) / wheel_radius_m), T(0.0));
   }
