@@ -39,21 +39,39 @@ struct LaneOps<xsimd::batch<double, A>> {
   static bool all(const Mask& c) noexcept { return xsimd::all(c); }
   static T trunc(const T& x) noexcept { return xsimd::to_float(xsimd::to_int(x)); }
   static T gather(const double* table, const T& i) noexcept {
-    // The gather instructions themselves (xsimd 8's generic gather inserts lane by lane).
+    T out;
+    gather_from({table}, i, &out);
+    return out;
+  }
+  static void gather_cell(const double* table, const T& i, std::size_t row, T& c00, T& c01, T& c10, T& c11) noexcept {
+    T c[4];
+    gather_from({table, table + 1, table + row, table + row + 1}, i, c);
+    c00 = c[0];
+    c01 = c[1];
+    c10 = c[2];
+    c11 = c[3];
+  }
+  // base[k][i] for each base: the gather instructions themselves (xsimd 8's generic gather inserts
+  // lane by lane), the index converted to integers once for all the bases.
+  template <std::size_t N>
+  static void gather_from(const double* const (&base)[N], const T& i, T* out) noexcept {
     if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
-      return _mm512_i64gather_pd(_mm512_cvttpd_epi64(i), table, 8);
+      const __m512i k = _mm512_cvttpd_epi64(i);
+      for (std::size_t b = 0; b < N; ++b) out[b] = _mm512_i64gather_pd(k, base[b], 8);
     } else if constexpr (std::is_base_of_v<xsimd::avx2, A>) {
       alignas(32) double at[4];
       i.store_aligned(at);
       const __m256i k = _mm256_set_epi64x(static_cast<long long>(at[3]), static_cast<long long>(at[2]),
                                           static_cast<long long>(at[1]), static_cast<long long>(at[0]));
-      return _mm256_i64gather_pd(table, k, 8);
+      for (std::size_t b = 0; b < N; ++b) out[b] = _mm256_i64gather_pd(base[b], k, 8);
     } else {
       alignas(16) double at[2];
       i.store_aligned(at);
-      at[0] = table[static_cast<std::ptrdiff_t>(at[0])];
-      at[1] = table[static_cast<std::ptrdiff_t>(at[1])];
-      return T::load_aligned(at);
+      const auto k0 = static_cast<std::ptrdiff_t>(at[0]), k1 = static_cast<std::ptrdiff_t>(at[1]);
+      for (std::size_t b = 0; b < N; ++b) {
+        alignas(16) const double got[2] = {base[b][k0], base[b][k1]};
+        out[b] = T::load_aligned(got);
+      }
     }
   }
 };

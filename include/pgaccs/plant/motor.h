@@ -287,12 +287,13 @@ T LossMap::loss_even(T torque_Nm, T speed_radps) const noexcept {
     // are whole numbers in [0, last cell]: signed conversions are one instruction.
     return blend_at(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i)),
                     static_cast<std::size_t>(static_cast<std::ptrdiff_t>(j)), ft, fw);
+  } else {
+    // Lanes: the four corners gathered with one index (table[at], [at + 1], [at + row], [at + row + 1]).
+    const T at = i * row_length_ + j;
+    T l00, l01, l10, l11;
+    LaneOps<T>::gather_cell(loss_.data(), at, speed_.size(), l00, l01, l10, l11);
+    return blend(l00, l01, l10, l11, ft, fw);
   }
-  const double n = row_length_;
-  const T at = i * n + j;
-  const double* l = loss_.data();
-  return blend(LaneOps<T>::gather(l, at), LaneOps<T>::gather(l, at + 1.0), LaneOps<T>::gather(l, at + n),
-               LaneOps<T>::gather(l, at + (n + 1.0)), ft, fw);
 }
 
 template <class T>
