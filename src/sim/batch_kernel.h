@@ -92,6 +92,8 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
   const bool shifts = veh.gearbox.gear_count() > 1;
   const bool inverter_on = veh.motor.inverter_on_at_zero_torque;
 
+  L.any_scalar = false;
+  L.any_done = false;
   for (std::size_t i0 = 0; i0 < L.active; i0 += W) {
     auto in = [i0](const std::vector<double>& a) { return T::load_unaligned(a.data() + i0); };
     auto keep = [i0](std::vector<double>& a, const M& fast, const T& now) {
@@ -198,6 +200,7 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
 
     const M fast = !slow;
     xsimd::select(slow, T(1.0), T(0.0)).store_unaligned(L.scalar.data() + i0);
+    L.any_scalar = L.any_scalar || xsimd::any(slow);
     // The ledger: each force's work over the distance it acted (Simulator::advance_impl's books).
     const T d = moved.distance_m;
     keep(L.battery_chemical_J, fast, in(L.battery_chemical_J) + (batt.power_W + batt.loss_W) * dt);
@@ -224,6 +227,9 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
     keep(L.steps, fast, steps);
     keep(L.t_s, fast, t1);
     keep(L.x_m, fast, x1);
+    // BatchSimulator::lane_done's test on the kept values (a flagged lane is tested after its step).
+    L.any_done = L.any_done || xsimd::any(fast && (t1 >= in(L.stop_time_s) - 1e-9 || x1 >= in(L.stop_distance_m) - 1e-9 ||
+                                                   steps >= in(L.max_steps)));
     keep(L.v_mps, fast, v1);
     keep(L.soc, fast, soc1);
     keep(L.integral_m, fast, integral);

@@ -326,7 +326,11 @@ void BatchSimulator::run() {
   model.grip_N = tyre_force_limit_N(shared.road.tyre, shared.vehicle.body.mass_kg, shared.vehicle.body.gravity_mps2, 0.0);
   while (L.active > 0) {
     isa.step(model, L);
-    for (std::size_t i = 0; i < L.active; ++i) {
+    if (!L.any_scalar) {
+      lane_steps_ += L.active;
+      if (!L.any_done) continue;  // nothing to hand over, nobody finished: the next step
+    }
+    for (std::size_t i = 0; L.any_scalar && i < L.active; ++i) {
       if (L.scalar[i] != 0.0) {
         scalar_step(i);
         if (i + 1 == L.active) shadow_last_lane();

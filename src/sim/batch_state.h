@@ -87,6 +87,9 @@ struct BatchLanes {
   std::vector<double> scalar;        // 1: the lane's step left the fast path; its car makes it
   std::vector<std::size_t> car;      // which car each lane holds
   std::size_t active = 0;            // lanes [0, active) hold cars still running
+  // What the last step saw, so that the lanes are scanned only when there is something to find:
+  bool any_scalar = false;           // a lane is flagged in `scalar`
+  bool any_done = false;             // a lane kept on the fast path reached its stop (as lane_done tests it)
 
   void resize(std::size_t n) {
 #define PGACCS_LANE_RESIZE(name, ...) name.assign(n, 0.0);
