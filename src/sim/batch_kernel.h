@@ -95,12 +95,12 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
   L.any_scalar = false;
   L.any_done = false;
   for (std::size_t i0 = 0; i0 < L.active; i0 += W) {
-    auto in = [i0](const std::vector<double>& a) { return T::load_unaligned(a.data() + i0); };
-    auto keep = [i0](std::vector<double>& a, const M& fast, const T& now) {
+    auto in = [i0](const LaneArray& a) { return T::load_aligned(a.data() + i0); };
+    auto keep = [i0](LaneArray& a, const M& fast, const T& now) {
       if (xsimd::all(fast)) {
-        now.store_unaligned(a.data() + i0);
+        now.store_aligned(a.data() + i0);
       } else {
-        xsimd::select(fast, now, T::load_unaligned(a.data() + i0)).store_unaligned(a.data() + i0);
+        xsimd::select(fast, now, T::load_aligned(a.data() + i0)).store_aligned(a.data() + i0);
       }
     };
     const T t0 = in(L.t_s), x0 = in(L.x_m), v0 = in(L.v_mps), soc0 = in(L.soc);
@@ -199,7 +199,7 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
     const T motor_got = batt.power_W - p_aux;
 
     const M fast = !slow;
-    xsimd::select(slow, T(1.0), T(0.0)).store_unaligned(L.scalar.data() + i0);
+    xsimd::select(slow, T(1.0), T(0.0)).store_aligned(L.scalar.data() + i0);
     L.any_scalar = L.any_scalar || xsimd::any(slow);
     // The ledger: each force's work over the distance it acted (Simulator::advance_impl's books).
     const T d = moved.distance_m;

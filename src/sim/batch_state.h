@@ -6,10 +6,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+#include <xsimd/memory/xsimd_aligned_allocator.hpp>
 
 #include "pgaccs/scenario/scenario.h"
 
 namespace pgaccs {
+
+// One quantity across the lanes, on 64-byte boundaries: a register's lanes are never split
+// across two cache lines, whatever the instruction set (the kernels load and store aligned).
+using LaneArray = std::vector<double, xsimd::aligned_allocator<double, 64>>;
 
 // Every state quantity the lanes' fast path moves on, with where the car's Simulator holds it
 // (`sim`): the one list that moves a car into its lane and back.
@@ -78,13 +83,13 @@ namespace pgaccs {
   X(rd_hi_ohm) X(rc_lo_ohm) X(rc_hi_ohm) X(max_steps) X(ended)
 
 struct BatchLanes {
-#define PGACCS_LANE_ARRAY(name, ...) std::vector<double> name;
+#define PGACCS_LANE_ARRAY(name, ...) LaneArray name;
   PGACCS_LANE_STATE(PGACCS_LANE_ARRAY)
 #undef PGACCS_LANE_ARRAY
-#define PGACCS_LANE_ARRAY(name) std::vector<double> name;
+#define PGACCS_LANE_ARRAY(name) LaneArray name;
   PGACCS_LANE_INPUTS(PGACCS_LANE_ARRAY)
 #undef PGACCS_LANE_ARRAY
-  std::vector<double> scalar;        // 1: the lane's step left the fast path; its car makes it
+  LaneArray scalar;                  // 1: the lane's step left the fast path; its car makes it
   std::vector<std::size_t> car;      // which car each lane holds
   std::size_t active = 0;            // lanes [0, active) hold cars still running
   // What the last step saw, so that the lanes are scanned only when there is something to find:
