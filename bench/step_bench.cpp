@@ -147,7 +147,8 @@ void BM_PngTripsAlone(benchmark::State& state) {
   }
   state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PngTripsAlone)->Arg(64)->Unit(benchmark::kMillisecond);
+// 10: one thread's share of the paper's swarm of 20 on two cores; 64: the most a share holds.
+BENCHMARK(BM_PngTripsAlone)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_PngTripsBatch(benchmark::State& state) {
   const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
@@ -160,7 +161,7 @@ void BM_PngTripsBatch(benchmark::State& state) {
   state.SetLabel(BatchSimulator::instruction_set());
   state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PngTripsBatch)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngTripsBatch)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // Experiment C's search: IGPSO with the paper's 20 x 20 on the 5 km PnG trip, all cores.
 void BM_IgpsoPaperBudget(benchmark::State& state) {

@@ -30,6 +30,7 @@ struct InstructionSet {
 constexpr InstructionSet kAvx512{"avx512", 8, step_lanes_avx512};
 constexpr InstructionSet kAvx2{"avx2", 4, step_lanes_avx2};
 constexpr InstructionSet kSse2{"sse2", 2, step_lanes_sse2};
+constexpr InstructionSet kNoLanes{"none", 1, nullptr};  // every car alone, by its own Simulator
 
 bool supported(const InstructionSet& isa) noexcept {
   __builtin_cpu_init();
@@ -38,25 +39,28 @@ bool supported(const InstructionSet& isa) noexcept {
            __builtin_cpu_supports("avx512bw");
   }
   if (&isa == &kAvx2) return __builtin_cpu_supports("avx2");
-  return true;  // every x86-64 has SSE2
+  return true;  // every x86-64 has SSE2, and any can run cars alone
 }
 
-constexpr std::array<const InstructionSet*, 3> kWidestFirst{&kAvx512, &kAvx2, &kSse2};
+constexpr std::array<const InstructionSet*, 4> kWidestFirst{&kAvx512, &kAvx2, &kSse2, &kNoLanes};
 
-// The widest this machine has, or PGACCS_SIMD (avx512, avx2, sse2) if it has that, else the widest
-// it has below it: every path gives the same bits, and the tests run each.
+// The widest this machine has of AVX-512 and AVX2, else no lanes: SSE2's two lanes step slower
+// than two cars alone (docs/batch-engine.md), so they run only when asked for. PGACCS_SIMD
+// (avx512, avx2, sse2, none) picks one if the machine has it, else the widest it has below it:
+// every path gives the same bits, and the tests run each.
 const InstructionSet* detected() noexcept {
   static const InstructionSet* isa = [] {
-    std::size_t from = 0;
-    if (const char* forced = std::getenv("PGACCS_SIMD")) {
-      for (std::size_t k = 0; k < kWidestFirst.size(); ++k) {
-        if (std::strcmp(forced, kWidestFirst[k]->name) == 0) from = k;
+    const char* forced = std::getenv("PGACCS_SIMD");
+    for (std::size_t k = 0; forced && k < kWidestFirst.size(); ++k) {
+      if (std::strcmp(forced, kWidestFirst[k]->name) != 0) continue;
+      for (std::size_t j = k; j < kWidestFirst.size(); ++j) {
+        if (supported(*kWidestFirst[j])) return kWidestFirst[j];
       }
     }
-    for (std::size_t k = from; k < kWidestFirst.size(); ++k) {
-      if (supported(*kWidestFirst[k])) return kWidestFirst[k];
+    for (const InstructionSet* wide : {&kAvx512, &kAvx2}) {
+      if (supported(*wide)) return wide;
     }
-    return &kSse2;
+    return &kNoLanes;
   }();
   return isa;
 }
@@ -174,8 +178,8 @@ void BatchSimulator::check_environment() {
   for (const InstructionSet* c : kWidestFirst) {
     if (std::strcmp(forced, c->name) == 0) return;
   }
-  throw InputError(fmt::format("environment: PGACCS_SIMD = \"{}\" must be one of avx512, avx2, sse2 (or unset: the "
-                               "widest instruction set this machine has)",
+  throw InputError(fmt::format("environment: PGACCS_SIMD = \"{}\" must be one of avx512, avx2, sse2, none (or unset: "
+                               "the widest of AVX-512 and AVX2 this machine has, else none)",
                                forced));
 }
 
@@ -283,9 +287,11 @@ void BatchSimulator::run() {
   // Which cars share the lanes: those of the free-road class that match the first such car.
   std::vector<std::size_t> in_lanes, alone;
   const Simulator* first = nullptr;
+  const InstructionSet& isa = chosen();
   for (std::size_t k = 0; k < cars_.size(); ++k) {
     const Scenario& s = cars_[k].scenario();
-    if (cars_[k].done() || (first ? !why_not_in_lanes(s, first->scenario()).empty() : !outside_lanes(s).empty())) {
+    if (!isa.step || cars_[k].done() ||
+        (first ? !why_not_in_lanes(s, first->scenario()).empty() : !outside_lanes(s).empty())) {
       alone.push_back(k);
       continue;
     }
@@ -303,7 +309,6 @@ void BatchSimulator::run() {
   lane_cars_ = in_lanes.size();
   if (in_lanes.empty()) return;
 
-  const InstructionSet& isa = chosen();
   BatchLanes& L = *lanes_;
   const std::size_t padded = (in_lanes.size() + isa.width - 1) / isa.width * isa.width;
   L.resize(padded);

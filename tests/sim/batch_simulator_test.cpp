@@ -108,6 +108,7 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
       s.name = car.name + " " + s.name;
     }
     const std::vector<std::string> alone = summaries_alone(cars);
+    ASSERT_TRUE(BatchSimulator::use_instruction_set(instruction_sets().front()));  // the widest lanes here
     BatchSimulator batch(cars);
     batch.run();
     const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
@@ -116,6 +117,20 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
     ++vehicles;
   }
   EXPECT_GE(vehicles, 8);
+}
+
+// "none" (PGACCS_SIMD=none, and the default without AVX2): every car by its own Simulator.
+TEST(BatchSimulator, WithoutLanesEveryCarRunsAloneWithItsOwnSummary) {
+  const std::vector<Scenario> cars = random_trips(20261224, 5);
+  const std::vector<std::string> alone = summaries_alone(cars);
+  ASSERT_TRUE(BatchSimulator::use_instruction_set("none"));
+  EXPECT_STREQ(BatchSimulator::instruction_set(), "none");
+  BatchSimulator batch(cars);
+  batch.run();
+  EXPECT_EQ(batch.lane_cars(), 0u);
+  EXPECT_EQ(batch.lane_steps(), 0);
+  expect_summaries(batch, alone, "none");
+  ASSERT_TRUE(BatchSimulator::use_instruction_set(instruction_sets().front()));
 }
 
 TEST(BatchSimulator, EveryShippedScenarioAloneOrInLanesGivesItsOwnSummary) {
@@ -186,7 +201,7 @@ TEST(BatchSimulator, AnUnknownInstructionSetSettingIsRefused) {
   EXPECT_EQ(code, 2);
   std::ifstream in(err);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("PGACCS_SIMD = \"avx1024\" must be one of avx512, avx2, sse2"), std::string::npos) << text;
+  EXPECT_NE(text.find("PGACCS_SIMD = \"avx1024\" must be one of avx512, avx2, sse2, none"), std::string::npos) << text;
   EXPECT_THROW(
       {
         setenv("PGACCS_SIMD", "avx1024", 1);

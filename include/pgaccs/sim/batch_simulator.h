@@ -55,12 +55,13 @@ class BatchSimulator {
 
   /// Why scenario s cannot share lanes with `first` (the batch's first car), or "" if it can.
   [[nodiscard]] static std::string why_not_in_lanes(const Scenario& s, const Scenario& first);
-  /// The instruction set the lanes use on this machine: "avx512", "avx2" or "sse2".
+  /// The instruction set the lanes use on this machine: "avx512", "avx2", "sse2", or "none" (every
+  /// car runs alone: the default on a machine with neither AVX-512 nor AVX2).
   [[nodiscard]] static const char* instruction_set() noexcept;
   /// @throws InputError if PGACCS_SIMD is set to a name that is not an instruction set (the CLI
   /// checks it at start: a misspelt setting must not pass for the default)
   static void check_environment();
-  /// Makes later batches use this instruction set ("avx512", "avx2", "sse2") if the machine has it;
+  /// Makes later batches use this instruction set ("avx512", "avx2", "sse2", "none") if the machine has it;
   /// false (and no change) if not. For tests and comparisons: every set gives the same bits.
   static bool use_instruction_set(const std::string& name) noexcept;
 
