@@ -152,14 +152,17 @@ BENCHMARK(BM_PngTripsAlone)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillise
 
 void BM_PngTripsBatch(benchmark::State& state) {
   const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
-  long long steps = 0;
+  long long steps = 0, by_own_simulator = 0;
   for (auto _ : state) {
     BatchSimulator batch(cars);
     batch.run();
     for (std::size_t k = 0; k < batch.size(); ++k) steps += batch.car(k).summary().steps;
+    by_own_simulator += batch.scalar_steps();
   }
   state.SetLabel(BatchSimulator::instruction_set());
   state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  // The share of car-steps handed to the cars' own Simulators (first and last steps, phase changes, ...).
+  state.counters["handed_over"] = static_cast<double>(by_own_simulator) / static_cast<double>(std::max(1LL, steps));
 }
 BENCHMARK(BM_PngTripsBatch)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
