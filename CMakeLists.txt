@@ -102,6 +102,12 @@ add_library(pgaccs_pagmo MODULE modules/pagmo/pagmo_algorithms.cpp)
 target_include_directories(pgaccs_pagmo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_compile_options(pgaccs_pagmo PRIVATE ${PGACCS_WARNINGS})
 target_link_libraries(pgaccs_pagmo PRIVATE Pagmo::pagmo)
+# pagmo's algorithms hold Eigen vectors that the module's inline code (copies, destructors) and
+# libpagmo's compiled code both allocate and free: they must agree on Eigen's allocator. libpagmo
+# is built without sanitizers, where Eigen takes glibc's malloc as aligned; under AddressSanitizer
+# Eigen would switch to its own offset allocator in the module only, and free what libpagmo
+# allocated (or the reverse) with the other rule.
+target_compile_definitions(pgaccs_pagmo PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 add_dependencies(pgaccs_core pgaccs_pagmo)
 set_target_properties(pgaccs_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Where the build tree keeps what an install puts under its prefix (io/paths.h).
