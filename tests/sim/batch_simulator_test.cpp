@@ -90,7 +90,8 @@ TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructio
 }
 
 // Every car of the library, each with its own batch of random trips (PGACCS_BATCH_CARS a car,
-// default 9; the note gives the longer run), at a time step drawn per car.
+// default 9; the note gives the longer run), at a time step drawn per car, on every instruction
+// set the machine has.
 TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
   const char* env = std::getenv("PGACCS_BATCH_CARS");
   const std::size_t per_car = env ? static_cast<std::size_t>(std::max(1, std::atoi(env))) : 9;
@@ -108,12 +109,14 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
       s.name = car.name + " " + s.name;
     }
     const std::vector<std::string> alone = summaries_alone(cars);
-    ASSERT_TRUE(BatchSimulator::use_instruction_set(instruction_sets().front()));  // the widest lanes here
-    BatchSimulator batch(cars);
-    batch.run();
-    const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
-    EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
-    expect_summaries(batch, alone, car.name + " dt " + std::to_string(dt));
+    for (const std::string& isa : instruction_sets()) {
+      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+      BatchSimulator batch(cars);
+      batch.run();
+      const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
+      EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
+      expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(dt));
+    }
     ++vehicles;
   }
   EXPECT_GE(vehicles, 8);
