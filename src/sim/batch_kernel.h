@@ -227,9 +227,10 @@ __attribute__((flatten)) void step_lanes(const LaneModel& m, BatchLanes& L) noex
     keep(L.steps, fast, steps);
     keep(L.t_s, fast, t1);
     keep(L.x_m, fast, x1);
-    // BatchSimulator::lane_done's test on the kept values (a flagged lane is tested after its step).
-    L.any_done = L.any_done || xsimd::any(fast && (t1 >= in(L.stop_time_s) - 1e-9 || x1 >= in(L.stop_distance_m) - 1e-9 ||
-                                                   steps >= in(L.max_steps)));
+    // The stop rule on the kept values (a flagged lane is tested after its own step; `ended` is set
+    // only there).
+    L.any_done = L.any_done ||
+                 xsimd::any(fast && stop_reached(t1, in(L.stop_time_s), x1, in(L.stop_distance_m), steps, in(L.max_steps)));
     keep(L.v_mps, fast, v1);
     keep(L.soc, fast, soc1);
     keep(L.integral_m, fast, integral);

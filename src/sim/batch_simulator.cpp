@@ -279,8 +279,7 @@ void BatchSimulator::scalar_step(std::size_t i) {
 bool BatchSimulator::lane_done(std::size_t i) const noexcept {
   // Simulator::done() on the lane's values.
   const BatchLanes& L = *lanes_;
-  return L.ended[i] != 0.0 || L.t_s[i] >= L.stop_time_s[i] - 1e-9 || L.x_m[i] >= L.stop_distance_m[i] - 1e-9 ||
-         L.steps[i] >= L.max_steps[i];
+  return L.ended[i] != 0.0 || stop_reached(L.t_s[i], L.stop_time_s[i], L.x_m[i], L.stop_distance_m[i], L.steps[i], L.max_steps[i]);
 }
 
 void BatchSimulator::run() {
@@ -334,13 +333,14 @@ void BatchSimulator::run() {
     if (!L.any_scalar) {
       lane_steps_ += L.active;
       if (!L.any_done) continue;  // nothing to hand over, nobody finished: the next step
-    }
-    for (std::size_t i = 0; L.any_scalar && i < L.active; ++i) {
-      if (L.scalar[i] != 0.0) {
-        scalar_step(i);
-        if (i + 1 == L.active) shadow_last_lane();
-      } else {
-        ++lane_steps_;
+    } else {
+      for (std::size_t i = 0; i < L.active; ++i) {
+        if (L.scalar[i] != 0.0) {
+          scalar_step(i);
+          if (i + 1 == L.active) shadow_last_lane();
+        } else {
+          ++lane_steps_;
+        }
       }
     }
     // A finished car leaves the lanes: the last running lane takes its place.

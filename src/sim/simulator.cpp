@@ -150,9 +150,7 @@ void Simulator::reset() {
 }
 
 bool Simulator::done() const noexcept {
-  constexpr double kEps = 1e-9;
-  return ended_ || t_s_ >= stop_time_s_ - kEps || body_.x_m >= scenario_.stop.distance_m - 1e-9 ||
-         totals_.steps >= scenario_.max_steps;
+  return ended_ || stop_reached(t_s_, stop_time_s_, body_.x_m, scenario_.stop.distance_m, totals_.steps, scenario_.max_steps);
 }
 
 double Simulator::step_length() const noexcept {

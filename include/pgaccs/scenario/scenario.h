@@ -99,6 +99,16 @@ struct StopCondition {
   double distance_m = std::numeric_limits<double>::infinity();
 };
 
+/// Whether a run has met its stop: its stop time (or its cycle's end), its stop distance, each
+/// within 1e-9 of round-off, or its step budget. The one rule for one car (Simulator::done) and
+/// for the batch engine's lanes (T a SIMD batch there).
+template <class T, class Count>
+[[nodiscard]] inline auto stop_reached(const T& t_s, const T& stop_time_s, const T& x_m, const T& stop_distance_m,
+                                       const Count& steps, const Count& max_steps) noexcept {
+  constexpr double kRoundOff = 1e-9;
+  return t_s >= stop_time_s - kRoundOff || x_m >= stop_distance_m - kRoundOff || steps >= max_steps;
+}
+
 struct Scenario {
   std::string name = "scenario";
   VehicleParams vehicle;
