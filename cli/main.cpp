@@ -206,7 +206,7 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
   // (Formatted at once on the cores there are: tens of thousands of rows each.)
   const std::vector<std::pair<const char*, const std::vector<TraceRow>*>> traces{
       {"png_trace.csv", &r.png_trace.trace}, {"cc_trace.csv", &r.cc_trace.trace}, {"imposed_trace.csv", &r.imposed_trace.trace}};
-  parallel_for(r.imposed ? 3 : 2, 0, [&](std::size_t k) {
+  parallel_for(r.imposed ? 3 : 2, cfg.igpso.threads, [&](std::size_t k) {
     write_file_atomically(out_file(c.out_dir, traces[k].first), trace_csv(*traces[k].second));
   });
   write_file_atomically(out_file(c.out_dir, "result.json"), result_text);  // last

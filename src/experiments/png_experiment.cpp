@@ -45,9 +45,10 @@ PngExperimentResult run_png_experiment(const OptimizeConfig& c,
   PngExperimentResult r;
   r.igpso = igpso_minimize(pulse_glide_fitness(c.problem), c.problem.box, c.igpso, on_iteration);
   const double a1 = r.igpso.best_point[0], a2 = r.igpso.best_point[1];
-  r.optimum = compare_with_cc(c.report_trip, a1, a2, &r.png_trace, &r.cc_trace, trace_every);
+  r.optimum = compare_with_cc(c.report_trip, a1, a2, &r.png_trace, &r.cc_trace, trace_every, c.igpso.threads);
   if (c.imposed_glide_accel_mps2) {
-    r.imposed = compare_with_cc(c.report_trip, a1, *c.imposed_glide_accel_mps2, &r.imposed_trace, nullptr, trace_every);
+    r.imposed =
+        compare_with_cc(c.report_trip, a1, *c.imposed_glide_accel_mps2, &r.imposed_trace, nullptr, trace_every, c.igpso.threads);
   }
   return r;
 }

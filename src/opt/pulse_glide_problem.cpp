@@ -173,10 +173,10 @@ TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_ac
 }
 
 PulseGlideComparison compare_with_cc(const Scenario& trip, double pulse_accel_mps2, double glide_accel_mps2,
-                                     RunResult* png_trace, RunResult* cc_trace, int trace_every) {
+                                     RunResult* png_trace, RunResult* cc_trace, int trace_every, int threads) {
   PulseGlideComparison c;
-  // The two trips at once, on two cores where there are two (each lands in its own slot).
-  parallel_for(2, 0, [&](std::size_t k) {
+  // The two trips at once where the caller gives the threads (each lands in its own slot).
+  parallel_for(2, threads, [&](std::size_t k) {
     if (k == 0) {
       c.png = run_trip(with_pulse_glide(trip, pulse_accel_mps2, glide_accel_mps2), pulse_accel_mps2, glide_accel_mps2,
                        png_trace, trace_every);

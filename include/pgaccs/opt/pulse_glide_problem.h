@@ -87,8 +87,10 @@ struct PulseGlideComparison {
 /// @param trace_every the trace keeps every n-th step and the last (RunOptions::trace_every)
 [[nodiscard]] TripFigures run_trip(const Scenario& s, double pulse_accel_mps2, double glide_accel_mps2,
                                    RunResult* trace = nullptr, int trace_every = 1);
+/// @param threads the PnG and the CC trip at once on two threads where > 1 or <= 0 (all cores);
+/// 1 (for a caller that is itself one of many parallel jobs) runs them one after the other
 [[nodiscard]] PulseGlideComparison compare_with_cc(const Scenario& trip, double pulse_accel_mps2,
                                                    double glide_accel_mps2, RunResult* png_trace = nullptr,
-                                                   RunResult* cc_trace = nullptr, int trace_every = 1);
+                                                   RunResult* cc_trace = nullptr, int trace_every = 1, int threads = 1);
 
 }  // namespace pgaccs
