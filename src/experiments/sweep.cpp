@@ -13,6 +13,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "pgaccs/experiments/png_experiment.h"
 #include "pgaccs/io/errors.h"
@@ -274,7 +275,7 @@ std::vector<nlohmann::json> run_sweep_points(const SweepSpec& s, const std::vect
   for (const std::vector<std::size_t>& group : groups) {
     std::vector<Scenario> cars;
     cars.reserve(group.size());
-    for (std::size_t i : group) cars.push_back(scenarios[i]);
+    for (std::size_t i : group) cars.push_back(std::move(scenarios[i]));  // (grouped already: not read again)
     BatchSimulator batch(std::move(cars));
     batch.run();
     for (std::size_t j = 0; j < group.size(); ++j) {
