@@ -1,4 +1,5 @@
-// Every table that carries free text (a maneuver's name, source and verdict, a scenario's name)
+// Every table that carries free text (a maneuver's name, source and verdict, a scenario's name, a
+// real car's glide execution)
 // keeps it in its own cell (RFC 4180): a comma or a quote in it does not shift the columns.
 
 #include <gtest/gtest.h>
@@ -8,7 +9,9 @@
 
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/random_maneuvers.h"
+#include "pgaccs/experiments/real_car_png.h"
 #include "pgaccs/experiments/timestep_study.h"
+#include "pgaccs/io/output.h"
 
 namespace pgaccs {
 namespace {
@@ -77,6 +80,24 @@ TEST(CsvWriters, TimestepKeepsTheScenarioNameInItsCell) {
   TimestepRow r;
   r.scenario = kFreeText;
   expect_cell(timestep_csv({r}), "scenario", kFreeText);
+}
+
+// A mixed glide's execution holds commas: one quoted cell, so that every row of png_vs_cc.csv has
+// the header's width (as pandas' RFC 4180 reader reads it back).
+TEST(CsvWriters, RealCarsKeepAMixedGlidesExecutionInItsCell) {
+  RealCarPngRow r;
+  r.vehicle = "chevrolet_bolt_euv_2022";
+  r.speed_kmh = 90.0;
+  r.optimizer = "igpso";
+  r.glide_execution = "mixed: 89 % slide, 11 % drive, 0 % brake";
+  const std::string csv = real_car_png_csv({r});
+  EXPECT_NE(csv.find("\"mixed: 89 % slide, 11 % drive, 0 % brake\""), std::string::npos) << csv;
+  expect_cell(csv, "glide_execution", r.glide_execution);
+}
+
+TEST(CsvWriters, ACellIsQuotedOnlyWhereItMustBe) {
+  EXPECT_EQ(csv_cell("plain"), "plain");
+  EXPECT_EQ(csv_cell("say \"hi\", twice"), "\"say \"\"hi\"\", twice\"");
 }
 
 }  // namespace

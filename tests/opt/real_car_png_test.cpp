@@ -6,7 +6,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -89,36 +88,6 @@ TEST(RealCarPng, ACarWithoutAnEpaLineKeepsItsRowsAndSaysWhyItHasNoBand) {
   EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;  // an empty cell, not a number
   EXPECT_EQ(real_car_png_json(rows)[0]["band_gap"], rows[0].band_gap);
   fs::remove_all(dir);
-}
-
-}  // namespace
-}  // namespace pgaccs
-
-namespace pgaccs {
-namespace {
-
-// A cell with a comma (a mixed glide's execution) is quoted, so that every row of png_vs_cc.csv
-// has the header's width (an RFC 4180 reader, as pandas', reads it back whole).
-TEST(RealCarPngCsv, AMixedGlidesExecutionIsOneQuotedCell) {
-  RealCarPngRow r;
-  r.vehicle = "chevrolet_bolt_euv_2022";
-  r.speed_kmh = 90.0;
-  r.optimizer = "igpso";
-  r.glide_execution = "mixed: 89 % slide, 11 % drive, 0 % brake";
-  const std::string csv = real_car_png_csv({r});
-  const std::string header = csv.substr(0, csv.find('\n'));
-  const std::string row = csv.substr(header.size() + 1);
-  EXPECT_NE(row.find("\"mixed: 89 % slide, 11 % drive, 0 % brake\""), std::string::npos) << row;
-  // Commas outside quotes: one fewer than the header's columns.
-  int outside = 0;
-  bool quoted = false;
-  for (const char c : row) {
-    if (c == '"') quoted = !quoted;
-    if (c == ',' && !quoted) ++outside;
-  }
-  EXPECT_EQ(outside, static_cast<int>(std::count(header.begin(), header.end(), ',')));
-  EXPECT_EQ(csv_cell("plain"), "plain");
-  EXPECT_EQ(csv_cell("say \"hi\", twice"), "\"say \"\"hi\"\", twice\"");
 }
 
 }  // namespace
