@@ -69,11 +69,10 @@ struct LaneOps<xsimd::batch<double, A>> {
       const __m512i k = _mm512_cvttpd_epi64(i);
       for (std::size_t b = 0; b < N; ++b) out[b] = _mm512_i64gather_pd(k, base[b], 8);
     } else if constexpr (std::is_base_of_v<xsimd::avx2, A>) {
-      alignas(32) double at[4];
-      i.store_aligned(at);
-      const __m256i k = _mm256_set_epi64x(static_cast<long long>(at[3]), static_cast<long long>(at[2]),
-                                          static_cast<long long>(at[1]), static_cast<long long>(at[0]));
-      for (std::size_t b = 0; b < N; ++b) out[b] = _mm256_i64gather_pd(base[b], k, 8);
+      // AVX2 has no double -> int64 conversion; a table index fits 32 bits, and the 32-bit one is
+      // one instruction.
+      const __m128i k = _mm256_cvttpd_epi32(i);
+      for (std::size_t b = 0; b < N; ++b) out[b] = _mm256_i32gather_pd(base[b], k, 8);
     } else {
       alignas(16) double at[2];
       i.store_aligned(at);
