@@ -6,7 +6,8 @@
 /// is written as a select: both sides are computed and each lane keeps one, which gives the same
 /// bits as the branch (IEEE arithmetic is correctly rounded on every instruction set, and nothing
 /// is contracted into FMA). LaneOps<T> is what such a type offers: double's is here, the SIMD
-/// batches' is in src/sim/batch_lanes.h, which only the batch kernels include.
+/// batches' is in src/sim/batch_kernel.h (and a pair of them, stepped as one, in
+/// src/sim/lane_twin.h), which only the batch kernels include.
 
 #include <cmath>
 #include <cstddef>

@@ -44,8 +44,8 @@ bool supported(const InstructionSet& isa) noexcept {
 
 constexpr std::array<const InstructionSet*, 4> kWidestFirst{&kAvx512, &kAvx2, &kSse2, &kNoLanes};
 
-// The widest this machine has of AVX-512 and AVX2, else no lanes: SSE2's two lanes step slower
-// than two cars alone (docs/batch-engine.md), so they run only when asked for. PGACCS_SIMD
+// The widest this machine has of AVX-512 and AVX2, else no lanes: SSE2's lanes step at about
+// the cars' own pace (docs/batch-engine.md), so they run only when asked for. PGACCS_SIMD
 // (avx512, avx2, sse2, none) picks one if the machine has it, else the widest it has below it:
 // every path gives the same bits, and the tests run each.
 const InstructionSet* detected() noexcept {
