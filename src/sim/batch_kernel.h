@@ -32,7 +32,6 @@ template <class A>
 struct LaneOps<xsimd::batch<double, A>> {
   using T = xsimd::batch<double, A>;
   using Mask = xsimd::batch_bool<double, A>;
-  static constexpr std::size_t width = T::size;
   static T load(const double* p) noexcept { return T::load_aligned(p); }
   static void store(double* p, const T& x) noexcept { x.store_aligned(p); }
   static T select(const Mask& c, const T& a, const T& b) noexcept { return xsimd::select(c, a, b); }

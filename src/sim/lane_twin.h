@@ -60,7 +60,6 @@ struct LaneOps<LaneTwin<B>> {
   using T = LaneTwin<B>;
   using Mask = typename T::Mask;
   using Half = LaneOps<B>;
-  static constexpr std::size_t width = T::size;
   static T load(const double* p) noexcept { return {Half::load(p), Half::load(p + B::size)}; }
   static void store(double* p, const T& x) noexcept {
     Half::store(p, x.lo);
