@@ -52,13 +52,34 @@ struct LaneOps<xsimd::batch<double, A>> {
     gather_from({table}, i, &out);
     return out;
   }
+  // AVX-512: a cell's corners as two 16-byte pairs per lane ((i, j), (i, j + 1) and the same a row
+  // on), loaded whole and sorted into corners by shuffles, half the loads of four gathers of one
+  // (64 PnG trips 45.7 -> 43.6-44.2 ms). AVX2 gained 1 % from the same, so it keeps its gathers.
   static void gather_cell(const double* table, const T& i, std::size_t row, T& c00, T& c01, T& c10, T& c11) noexcept {
-    T c[4];
-    gather_from({table, table + 1, table + row, table + row + 1}, i, c);
-    c00 = c[0];
-    c01 = c[1];
-    c10 = c[2];
-    c11 = c[3];
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+      alignas(64) long long at[8];
+      _mm512_store_si512(at, _mm512_cvttpd_epi64(i));
+      // [lane l0's pair, l0 + 1's, l0 + 2's, l0 + 3's]
+      auto pairs = [&](const double* base, std::size_t l0) {
+        __m512d v = _mm512_castpd128_pd512(_mm_loadu_pd(base + at[l0]));
+        v = _mm512_insertf64x2(v, _mm_loadu_pd(base + at[l0 + 1]), 1);
+        v = _mm512_insertf64x2(v, _mm_loadu_pd(base + at[l0 + 2]), 2);
+        return _mm512_insertf64x2(v, _mm_loadu_pd(base + at[l0 + 3]), 3);
+      };
+      const __m512i first = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), second = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+      const __m512d lo0 = pairs(table, 0), lo1 = pairs(table, 4), hi0 = pairs(table + row, 0), hi1 = pairs(table + row, 4);
+      c00 = _mm512_permutex2var_pd(lo0, first, lo1);
+      c01 = _mm512_permutex2var_pd(lo0, second, lo1);
+      c10 = _mm512_permutex2var_pd(hi0, first, hi1);
+      c11 = _mm512_permutex2var_pd(hi0, second, hi1);
+    } else {
+      T c[4];
+      gather_from({table, table + 1, table + row, table + row + 1}, i, c);
+      c00 = c[0];
+      c01 = c[1];
+      c10 = c[2];
+      c11 = c[3];
+    }
   }
   // base[k][i] for each base: the gather instructions themselves (xsimd 8's generic gather inserts
   // lane by lane), the index converted to integers once for all the bases.
