@@ -68,11 +68,17 @@ template <class T, class Cut>
   if (p.strategy == BrakeStrategy::RegenFirst) {
     const MaskOf<T> regen = demand_N > 0.0;
     const T w = motor_speed_radps(v_mps, overall_ratio, wheel_radius_m);
-    // 0 up to the fade's end, 1 from its start, linear between (divided only where a lane is there).
-    const MaskOf<T> fading = !(v_mps <= p.regen_fade_end_mps) && v_mps < p.regen_fade_start_mps;
-    const T fade = lane_if(
-        fading, [&] { return T((v_mps - p.regen_fade_end_mps) / (p.regen_fade_start_mps - p.regen_fade_end_mps)); },
-        [&] { return lane_select(v_mps <= p.regen_fade_end_mps, T(0.0), T(1.0)); });
+    // 0 up to the fade's end, 1 from its start, linear between. One car: selects, no branch (2-4 %
+    // of the step behind a lead). Lanes: the division only where a lane is inside the fade (a
+    // select divides in every lane, on the critical path of every braking step). The same bits.
+    auto inside = [&] { return T((v_mps - p.regen_fade_end_mps) / (p.regen_fade_start_mps - p.regen_fade_end_mps)); };
+    T fade;
+    if constexpr (std::is_same_v<T, double>) {
+      fade = lane_select(v_mps <= p.regen_fade_end_mps, 0.0, lane_select(v_mps < p.regen_fade_start_mps, inside(), 1.0));
+    } else {
+      const MaskOf<T> fading = !(v_mps <= p.regen_fade_end_mps) && v_mps < p.regen_fade_start_mps;
+      fade = lane_if(fading, inside, [&] { return lane_select(v_mps <= p.regen_fade_end_mps, T(0.0), T(1.0)); });
+    }
     const T torque_cap = fade * torque_limit_of(motor, w);
     const T wanted_Nm = motor_torque_for_wheel_Nm(T(-demand_N * wheel_radius_m), overall_ratio, efficiency);
     T torque = lane_max(wanted_Nm, T(-torque_cap));
