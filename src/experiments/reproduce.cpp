@@ -116,7 +116,10 @@ void settle_on_best_optimum(const Context& c, nlohmann::json& block, nlohmann::j
   }
   block["igpso_seed_1"] = {{"optimum", block["optimum"]}, {"C_optimum_vs_cc", block["C_optimum_vs_cc"]}};
   RunResult png_trace, cc_trace;
-  const PulseGlideComparison best_vs_cc = compare_with_cc(config.report_trip, best[0], best[1], &png_trace, &cc_trace, 1, 0);
+  // A serial section: every step traced, the PnG and the CC trip at once on all cores.
+  constexpr int kEveryStep = 1, kAllCores = 0;
+  const PulseGlideComparison best_vs_cc =
+      compare_with_cc(config.report_trip, best[0], best[1], &png_trace, &cc_trace, kEveryStep, kAllCores);
   block["optimum"] = {{"pulse_accel_mps2", best[0]},
                       {"glide_accel_mps2", best[1]},
                       {"fitness_soc_cost", best_fitness},
@@ -129,7 +132,8 @@ void settle_on_best_optimum(const Context& c, nlohmann::json& block, nlohmann::j
   if (d_block && config.imposed_glide_accel_mps2) {
     RunResult imposed_trace;
     const PulseGlideComparison imposed =
-        compare_with_cc(config.report_trip, best[0], *config.imposed_glide_accel_mps2, &imposed_trace, nullptr, 1, 0);
+        compare_with_cc(config.report_trip, best[0], *config.imposed_glide_accel_mps2, &imposed_trace, nullptr, kEveryStep,
+                        kAllCores);
     nlohmann::json d = comparison_json(imposed);
     d["soc_cost_vs_optimum_percent"] =
         100.0 * (imposed.png.summary.soc_cost() - best_vs_cc.png.summary.soc_cost()) / best_vs_cc.png.summary.soc_cost();

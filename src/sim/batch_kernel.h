@@ -176,8 +176,8 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
     shifted = decide_shift_of(veh.shift, veh.gearbox, veh.motor, v0, motor_wheel_demand_N, r, due, ratio, eta, gear, clocks);
     if (Ops::any(shifted)) {
       const T index = gear - 1.0;
-      ratio = LaneOps<T>::gather(m.overall_ratio.data(), index);
-      eta = LaneOps<T>::gather(m.gear_efficiency.data(), index);
+      ratio = Ops::gather(m.overall_ratio.data(), index);
+      eta = Ops::gather(m.gear_efficiency.data(), index);
     }
   }
   const T w0 = motor_speed_radps(v0, ratio, r);

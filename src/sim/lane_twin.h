@@ -28,7 +28,6 @@ struct LaneTwinMask {
 template <class B>
 struct LaneTwin {
   using Mask = LaneTwinMask<typename LaneOps<B>::Mask>;
-  static constexpr std::size_t size = 2 * B::size;
   B lo, hi;
   LaneTwin() = default;
   LaneTwin(double x) : lo(x), hi(x) {}  // NOLINT(google-explicit-constructor): as the batches' broadcast

@@ -71,8 +71,8 @@ void expect_summaries(const BatchSimulator& batch, const std::vector<std::string
   }
 }
 
-// 37 cars with their own stops: the lanes run two registers at a time and a lone last one, and as
-// the cars finish, every count of running lanes down to one.
+// 37 cars with their own stops: the lanes run two registers at a time and a lone last one, and
+// fewer of both as the cars finish, one after another.
 TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructionSet) {
   for (const double dt : {0.01, 0.02}) {
     std::vector<Scenario> cars = random_trips(20261222 + static_cast<std::uint64_t>(dt * 1000), 37);
