@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 
@@ -139,19 +140,16 @@ std::vector<Scenario> swarm_of_trips(std::size_t n) {
   return cars;
 }
 
-void BM_PngTripsAlone(benchmark::State& state) {
-  const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
+// Each car alone, then all in the lanes: items are car-steps.
+void time_cars_alone(benchmark::State& state, const std::vector<Scenario>& cars) {
   long long steps = 0;
   for (auto _ : state) {
     for (const Scenario& s : cars) steps += simulate(s, RunOptions::summary_only()).summary.steps;
   }
   state.counters["car_steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-// 10: one thread's share of the paper's swarm of 20 on two cores; 64: the most a share holds.
-BENCHMARK(BM_PngTripsAlone)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
-void BM_PngTripsBatch(benchmark::State& state) {
-  const std::vector<Scenario> cars = swarm_of_trips(static_cast<std::size_t>(state.range(0)));
+void time_cars_in_lanes(benchmark::State& state, const std::vector<Scenario>& cars) {
   long long steps = 0, by_own_simulator = 0;
   for (auto _ : state) {
     BatchSimulator batch(cars);
@@ -164,7 +162,35 @@ void BM_PngTripsBatch(benchmark::State& state) {
   // The share of car-steps handed to the cars' own Simulators (first and last steps, phase changes, ...).
   state.counters["handed_over"] = static_cast<double>(by_own_simulator) / static_cast<double>(std::max(1LL, steps));
 }
+
+void BM_PngTripsAlone(benchmark::State& state) { time_cars_alone(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
+// 10: one thread's share of the paper's swarm of 20 on two cores; 64: the most a share holds.
+BENCHMARK(BM_PngTripsAlone)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_PngTripsBatch(benchmark::State& state) { time_cars_in_lanes(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
 BENCHMARK(BM_PngTripsBatch)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
+
+// N drive-cycle trips of one car (the default D-class sedan) at dt = 0.01 s, as validation runs
+// them: UDDS, HWFET, WLTC class 3b and US06 in turn, each from its own SOC. Alone and in the lanes.
+std::vector<Scenario> cycle_trips(std::size_t n) {
+  const std::array<DriveCycle, 4> cycles{builtin_cycle("UDDS"), builtin_cycle("HWFET"), builtin_cycle("WLTC3B"), builtin_cycle("US06")};
+  std::vector<Scenario> cars;
+  for (std::size_t k = 0; k < n; ++k) {
+    Scenario s;
+    s.cycle = cycles[k % cycles.size()];
+    s.controller.set_speed_mps = 200.0 / 3.6;
+    s.dt_s = 0.01;
+    s.initial_soc = 0.9 - 0.5 * static_cast<double>(k) / static_cast<double>(n);
+    cars.push_back(std::move(s));
+  }
+  return cars;
+}
+
+void BM_CycleTripsAlone(benchmark::State& state) { time_cars_alone(state, cycle_trips(static_cast<std::size_t>(state.range(0)))); }
+BENCHMARK(BM_CycleTripsAlone)->Arg(2)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_CycleTripsBatch(benchmark::State& state) { time_cars_in_lanes(state, cycle_trips(static_cast<std::size_t>(state.range(0)))); }
+BENCHMARK(BM_CycleTripsBatch)->Arg(2)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // Experiment C's search: IGPSO with the paper's 20 x 20 on the 5 km PnG trip, all cores.
 void BM_IgpsoPaperBudget(benchmark::State& state) {

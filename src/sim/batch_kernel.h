@@ -1,7 +1,7 @@
 #pragma once
-// The lanes' step: the Simulator's free-road step (Simulator::advance_impl<false, false> for a
-// cruising car on a flat road) through the same block functions, over a register of doubles or
-// two (LaneTwin).
+// The lanes' step: the Simulator's step without traffic (Simulator::advance_impl<false, false> for
+// a car cruising or following a drive cycle on a flat road) through the same block functions, over
+// a register of doubles or two (LaneTwin).
 // Included only by the batch_kernel_<isa>.cpp files, each compiled for its instruction set; it
 // instantiates nothing over double, so nothing built for AVX can stand in for the scalar code.
 
@@ -106,7 +106,9 @@ struct LaneOps<xsimd::batch<double, A>> {
 };
 
 // One register's (or twin's) lanes from i0, flattened as the Simulator's step: every block inlines into it.
-template <class T>
+// kCycle: the lanes follow drive cycles, and may stop and be held at rest; a cruising car on a free
+// road never stops in the lanes (its step is the old one, with none of the hold's selects).
+template <class T, bool kCycle>
 __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std::size_t i0) noexcept {
   using Ops = LaneOps<T>;
   using M = typename Ops::Mask;
@@ -145,23 +147,32 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   pack.discharge_resistance_ohm = cell_value(in(L.rd_lo_ohm), in(L.rd_hi_ohm), f_soc);
   pack.charge_resistance_ohm = cell_value(in(L.rc_lo_ohm), in(L.rc_hi_ohm), f_soc);
 
-  // The reference: the pulse-and-glide sawtooth inside its phase, or the set speed.
+  // The reference: the lane's drive cycle (its speed now, its slope over the step as feed-forward,
+  // for the cycle driver), or the pulse-and-glide sawtooth inside its phase, or the set speed.
+  constexpr bool cycle = kCycle;
   const M png = in(L.pulse_and_glide) != 0.0;
   const M pulsing = in(L.pulsing) != 0.0;
   const T v_ref0 = in(L.v_ref_mps);
   const PulseGlideAdvanceOf<T> saw =
       pulse_glide_advance<T>(pulsing, in(L.pulse_accel_mps2), in(L.glide_accel_mps2), in(L.top_mps), in(L.bottom_mps), v_ref0, dt);
   slow = slow || (png && saw.phase_ends);
-  const T ref_v = lane_select(png, v_ref0, in(L.set_speed_mps));
-  const T ref_a = lane_select(png, (saw.v1_mps - v_ref0) / dt, T(0.0));
+  const T ref_v = cycle ? in(L.cycle_v_mps) : lane_select(png, v_ref0, in(L.set_speed_mps));
+  const T ref_a = cycle ? in(L.cycle_accel_mps2) : lane_select(png, (saw.v1_mps - v_ref0) / dt, T(0.0));
   T integral = in(L.integral_m);
-  const SpeedPiOutputOf<T> pi = speed_pi_of<T>(ctl.pi, ref_v, v0, ref_a, dt, integral);
+  const SpeedPiOutputOf<T> pi = speed_pi_of<T>(cycle ? ctl.cycle_driver.pi : ctl.pi, ref_v, v0, ref_a, dt, integral);
   const T accel_cmd = pi.accel_cmd_mps2;
 
-  // Drive, brake or slide (holding at standstill is the Simulator's), as Simulator::actuate.
-  const M drive = drives(ctl.drive_brake, accel_cmd, a_slide);
-  const M brake = brakes(ctl.drive_brake, accel_cmd, a_slide);
-  slow = slow || (v0 <= ctl.standstill_speed_mps && (!drive || accel_cmd <= ctl.drive_brake.buffer_mps2));
+  // Drive, brake, slide or hold, as Simulator::actuate: at standstill only a real launch demand
+  // drives, else the brakes hold the car (in the lanes a car at rest on a cycle; one still
+  // crawling, or at rest on a free road, is the Simulator's).
+  const M wants_drive = drives(ctl.drive_brake, accel_cmd, a_slide);
+  const M at_rest = v0 <= ctl.standstill_speed_mps && (!wants_drive || accel_cmd <= ctl.drive_brake.buffer_mps2);
+  const M hold = cycle ? at_rest && v0 == 0.0 : M(false);
+  slow = slow || (cycle ? at_rest && !hold : at_rest);
+  const M drive = cycle ? wants_drive && !hold : wants_drive;
+  const M brake = cycle ? brakes(ctl.drive_brake, accel_cmd, a_slide) && !hold : brakes(ctl.drive_brake, accel_cmd, a_slide);
+  // Held by the brakes there is no speed error to integrate: the integral does not wind down.
+  if (cycle && Ops::any(hold)) integral = lane_select(hold, lane_max(T(0.0), integral), integral);
   const T drive_demand_N =
       lane_select(drive, lane_clamp(drive_force_N(body, load, accel_cmd), T(0.0), T(m.grip_N)), T(0.0));
   const T brake_demand_N = lane_select(brake, lane_min(brake_force_N(body, load, accel_cmd), T(m.grip_N)), T(0.0));
@@ -200,23 +211,28 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
                                                   : BrakeSplitOf<T>{};
   slow = slow || (brake && split.regen_power_limited);
   const M hydraulic_saturated = brake && split.hydraulic_saturated;
-  const M slide = !drive && !brake;
+  const M slide = cycle ? !drive && !brake && !hold : !drive && !brake;
   const T slide_torque = inverter_on || !Ops::any(slide) ? T(0.0) : spin_drag_torque_of(veh.motor, w0);
-  const T torque_Nm = lane_select(drive, torque, lane_select(brake, split.motor_torque_Nm, slide_torque));
+  const T torque_Nm = lane_select(
+      drive, torque, lane_select(brake, split.motor_torque_Nm, cycle ? lane_select(slide, slide_torque, T(0.0)) : slide_torque));
   const T hydraulic_N = lane_select(brake, split.hydraulic_force_N, T(0.0));
   const T wheel_N = wheel_torque_Nm(torque_Nm, ratio, eta) / r;
   slow = slow || w0 > 0.9 * veh.motor.speed_max_radps;  // near the top speed the friction brake may act
 
   // The body (a stop inside the step is the Simulator's).
-  const T v1 = speed_after_step_mps(body, v0, load, wheel_N, hydraulic_N, dt);
-  slow = slow || v1 <= 1e-9;
+  // (Held, the car stays at rest: step_body's stop, with no force doing work.)
+  const T v1_free = speed_after_step_mps(body, v0, load, wheel_N, hydraulic_N, dt);
+  const T v1 = cycle ? lane_select(hold, T(0.0), v1_free) : v1_free;
+  slow = slow || (cycle ? v1 <= 1e-9 && !hold : v1 <= 1e-9);
+  // Near the cycle's tolerance band the Simulator looks at the whole band (and books a violation).
+  if (cycle) slow = slow || lane_abs(v1 - in(L.cycle_v_end_mps)) >= in(L.cycle_tolerance_mps);
   const BodyMotionOf<T> moved = body_motion(v0, v1, dt);
   const T ramp_from = lane_select(torque_limited || hydraulic_saturated, moved.accel_mps2, accel_cmd);
 
   // Electrical side at the step's mean shaft speed.
   const T w_mean = motor_speed_radps(moved.distance_m / dt, ratio, r);
   const T p_shaft = torque_Nm * w_mean;
-  const M energised = inverter_on ? M(true) : (drive || brake);
+  const M energised = inverter_on ? (cycle ? drive || brake || slide : M(true)) : (drive || brake);
   const T p_motor = lane_select(energised, electrical_power_of(veh.motor, torque_Nm, w_mean), T(0.0));
   T soc1 = soc0;
   const BatteryStepOf<T> batt = battery_step_of(veh.battery, pack, p_motor + p_aux, dt, soc1);
@@ -291,11 +307,16 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   keep(L.max_abs_speed_error_mps, fast, lane_max(in(L.max_abs_speed_error_mps), lane_abs(err)));
   keep(L.max_abs_jerk_mps3, fast, lane_max(in(L.max_abs_jerk_mps3), lane_abs(jerk)));
   keep(L.peak_decel_mps2, fast, lane_max(in(L.peak_decel_mps2), T(-moved.accel_mps2)));
-  keep(L.time_png_s, fast, lane_select(png, in(L.time_png_s) + dt, in(L.time_png_s)));
-  keep(L.time_cc_s, fast, lane_select(png, in(L.time_cc_s), in(L.time_cc_s) + dt));
+  if (cycle) {
+    keep(L.time_cycle_s, fast, in(L.time_cycle_s) + dt);
+  } else {
+    keep(L.time_png_s, fast, lane_select(png, in(L.time_png_s) + dt, in(L.time_png_s)));
+    keep(L.time_cc_s, fast, lane_select(png, in(L.time_cc_s), in(L.time_cc_s) + dt));
+  }
   keep(L.time_drive_s, fast, lane_select(drive, in(L.time_drive_s) + dt, in(L.time_drive_s)));
   keep(L.time_brake_s, fast, lane_select(brake, in(L.time_brake_s) + dt, in(L.time_brake_s)));
   keep(L.time_slide_s, fast, lane_select(slide, in(L.time_slide_s) + dt, in(L.time_slide_s)));
+  if (cycle) keep(L.time_hold_s, fast, lane_select(hold, in(L.time_hold_s) + dt, in(L.time_hold_s)));
   const M gliding = png && !pulsing;
   keep(L.glide_drive_s, fast, lane_select(gliding && drive, in(L.glide_drive_s) + dt, in(L.glide_drive_s)));
   keep(L.glide_slide_s, fast, lane_select(gliding && slide, in(L.glide_slide_s) + dt, in(L.glide_slide_s)));
@@ -315,8 +336,16 @@ void step_lanes(const LaneModel& m, BatchLanes& L) noexcept {
   L.any_scalar = false;
   L.any_done = false;
   std::size_t i0 = 0;
-  for (; i0 + W < L.active; i0 += 2 * W) step_group<LaneTwin<B>>(m, L, i0);
-  if (i0 < L.active) step_group<B>(m, L, i0);
+  auto run = [&](auto on_cycle) {
+    constexpr bool kCycle = decltype(on_cycle)::value;
+    for (; i0 + W < L.active; i0 += 2 * W) step_group<LaneTwin<B>, kCycle>(m, L, i0);
+    if (i0 < L.active) step_group<B, kCycle>(m, L, i0);
+  };
+  if (m.follows_cycle) {
+    run(std::true_type{});
+  } else {
+    run(std::false_type{});
+  }
 }
 
 }  // namespace pgaccs

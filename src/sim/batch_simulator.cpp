@@ -121,6 +121,9 @@ std::vector<double> shared_scalars(const Scenario& s) {
                      static_cast<double>(sh.strategy), sh.min_dwell_s, sh.min_demand_time_s,
                      sh.shift_when_starved ? 1.0 : 0.0, sh.efficiency_hysteresis, static_cast<double>(sh.fixed_gear),
                      v.gearbox.final_drive_ratio});
+  // Cars on drive cycles share lanes with cars on drive cycles (each lane its own cycle).
+  const SpeedPiParams& driver = c.cycle_driver.pi;
+  p.insert(p.end(), {s.cycle ? 1.0 : 0.0, driver.kp_per_s, driver.ti_s, driver.accel_max_mps2, driver.decel_max_mps2});
   return p;
 }
 
@@ -145,10 +148,10 @@ bool share_lanes(const Scenario& a, const Scenario& b) { return shared_scalars(a
 std::string outside_lanes(const Scenario& s) {
   const ControllerParams& c = s.controller;
   if (!s.traffic.empty()) return "it has traffic";
-  if (s.cycle) return "it follows a drive cycle";
   if (std::any_of(s.road.grade.begin(), s.road.grade.end(), [](double g) { return g != 0.0; })) return "its road has grades";
   if (c.cruise != CruiseMode::PulseAndGlide && c.cruise != CruiseMode::ConstantSpeed) return "its cruise mode";
-  if (!c.set_speed_schedule.empty() || !std::isfinite(c.set_speed_mps)) return "its set speed changes or is absent";
+  // (On a drive cycle the cycle's speed is the set speed.)
+  if (!s.cycle && (!c.set_speed_schedule.empty() || !std::isfinite(c.set_speed_mps))) return "its set speed changes or is absent";
   if (c.engage_time_s > 0.0) return "the system engages later";
   if (c.driver_override.any()) return "a driver overrides";
   if (c.off_behaviour == OffBehaviour::Driver) return "a driver supervises";
@@ -213,7 +216,8 @@ void BatchSimulator::load_lane(std::size_t i) {
   L.bottom_mps[i] = c.set_speed_mps - c.pulse_glide.band_mps;
   L.pulse_accel_mps2[i] = c.pulse_glide.pulse_accel_mps2;
   L.glide_accel_mps2[i] = c.pulse_glide.glide_accel_mps2;
-  L.pulse_and_glide[i] = c.cruise == CruiseMode::PulseAndGlide ? 1.0 : 0.0;
+  L.pulse_and_glide[i] = c.cruise == CruiseMode::PulseAndGlide && !s.cycle ? 1.0 : 0.0;  // a cycle has no PnG
+  L.cycle_tolerance_mps[i] = s.cycle ? s.cycle->tolerance.speed_mps : 0.0;
   L.stop_time_s[i] = sim.stop_time_s_;
   L.stop_distance_m[i] = s.stop.distance_m;
   const int gear = sim.shift_.gear;
@@ -276,6 +280,29 @@ void BatchSimulator::scalar_step(std::size_t i) {
   if (after_scalar_step) after_scalar_step(k, cars_[k]);
 }
 
+// Each lane's drive cycle at its step: the reference the Simulator's step reads (the speed now, the
+// slope over the step) and the speed at the step's end (its tolerance check), by the cycle's own
+// look-ups. The cursors are the cars' own; a look-up's value does not depend on where its cursor
+// starts, so a step the car then makes itself reads the same.
+void BatchSimulator::read_cycles() {
+  BatchLanes& L = *lanes_;
+  for (std::size_t i = 0; i < L.active; ++i) {
+    Simulator& sim = cars_[L.car[i]];
+    const SpeedProfile& cycle = sim.scenario_.cycle->profile;
+    const double dt = sim.scenario_.dt_s;
+    const SpeedSample ref = cycle.at(L.t_s[i], dt, sim.cycle_cursor_);
+    L.cycle_v_mps[i] = ref.v_mps;
+    L.cycle_accel_mps2[i] = ref.accel_mps2;
+    L.cycle_v_end_mps[i] = cycle.speed_mps((L.steps[i] + 1.0) * dt, sim.tolerance_cursor_);  // t after a whole step
+  }
+  const std::size_t end = (L.active + width_ - 1) / width_ * width_;
+  for (std::size_t i = L.active; i < end; ++i) {  // the shadows' (see shadow_last_lane)
+    L.cycle_v_mps[i] = L.cycle_v_mps[L.active - 1];
+    L.cycle_accel_mps2[i] = L.cycle_accel_mps2[L.active - 1];
+    L.cycle_v_end_mps[i] = L.cycle_v_end_mps[L.active - 1];
+  }
+}
+
 bool BatchSimulator::lane_done(std::size_t i) const noexcept {
   // Simulator::done() on the lane's values.
   const BatchLanes& L = *lanes_;
@@ -322,6 +349,7 @@ void BatchSimulator::run() {
   const Scenario& shared = first->scenario_;
   LaneModel model;
   model.scenario = &shared;
+  model.follows_cycle = shared.cycle.has_value();
   model.max_motor_loss_W = first->max_motor_loss_W_;
   for (int k = 1; k <= shared.vehicle.gearbox.gear_count(); ++k) {
     model.overall_ratio.push_back(overall_ratio(shared.vehicle.gearbox, k));
@@ -329,6 +357,7 @@ void BatchSimulator::run() {
   }
   model.grip_N = tyre_force_limit_N(shared.road.tyre, shared.vehicle.body.mass_kg, shared.vehicle.body.gravity_mps2, 0.0);
   while (L.active > 0) {
+    if (model.follows_cycle) read_cycles();
     isa.step(model, L);
     if (!L.any_scalar) {
       lane_steps_ += L.active;

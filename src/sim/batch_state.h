@@ -51,8 +51,10 @@ using LaneArray = std::vector<double, xsimd::aligned_allocator<double, 64>>;
   X(peak_decel_mps2, sim.totals_.peak_decel_mps2)                         \
   X(time_cc_s, sim.totals_.time_cc_s)                                     \
   X(time_png_s, sim.totals_.time_png_s)                                   \
+  X(time_cycle_s, sim.totals_.time_cycle_s)                               \
   X(time_drive_s, sim.totals_.time_drive_s)                               \
   X(time_slide_s, sim.totals_.time_slide_s)                               \
+  X(time_hold_s, sim.totals_.time_hold_s)                                 \
   X(time_brake_s, sim.totals_.time_brake_s)                               \
   X(glide_brake_s, sim.totals_.glide_brake_s)                             \
   X(hydraulic_saturated_steps, sim.totals_.hydraulic_saturated_steps)     \
@@ -76,11 +78,14 @@ using LaneArray = std::vector<double, xsimd::aligned_allocator<double, 64>>;
 
 // What a lane reads but does not move on: its car's own settings, and what its discrete state
 // (gear, phase, the SOC cell) gives, refreshed whenever the car's Simulator has made a step.
+// A drive cycle's reference (its speed now and its slope over the step) and its speed at the
+// step's end (for the tolerance check) are the lane's cycle's, read before every step.
 #define PGACCS_LANE_INPUTS(X)                                                           \
   X(set_speed_mps) X(top_mps) X(bottom_mps) X(pulse_accel_mps2) X(glide_accel_mps2)   \
   X(pulse_and_glide) X(stop_time_s) X(stop_distance_m) X(overall_ratio) X(gear_efficiency) \
   X(pulsing) X(first_step) X(soc_lo) X(soc_hi) X(ocv_lo_V) X(ocv_hi_V) X(rd_lo_ohm)    \
-  X(rd_hi_ohm) X(rc_lo_ohm) X(rc_hi_ohm) X(max_steps) X(ended)
+  X(rd_hi_ohm) X(rc_lo_ohm) X(rc_hi_ohm) X(max_steps) X(ended)                          \
+  X(cycle_v_mps) X(cycle_accel_mps2) X(cycle_v_end_mps) X(cycle_tolerance_mps)
 
 struct BatchLanes {
 #define PGACCS_LANE_ARRAY(name, ...) LaneArray name;
@@ -109,6 +114,7 @@ struct BatchLanes {
 // What every lane shares, read from the batch's first car (as its Simulator holds it).
 struct LaneModel {
   const Scenario* scenario = nullptr;
+  bool follows_cycle = false;  // every lane follows its own drive cycle (else: every lane cruises)
   std::vector<double> overall_ratio, gear_efficiency;  // gear k's at k - 1
   double max_motor_loss_W = 0.0;
   double grip_N = 0.0;

@@ -124,6 +124,55 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
   EXPECT_GE(vehicles, 8);
 }
 
+// Random drive-cycle trips: each lane its own built-in cycle (all of them in turn), whole or cut
+// short, from its own SOC, at a time step drawn per batch; every car of the library with its own
+// batch (PGACCS_BATCH_CYCLES trips a car, default 6), on every instruction set.
+std::vector<Scenario> random_cycle_trips(const VehicleParams& car, Random& rng, std::size_t n) {
+  static const std::vector<std::string> names = builtin_cycle_names();
+  const double dt = std::array<double, 4>{0.01, 0.02, 0.05, 0.1}[rng.index(4)];
+  std::vector<Scenario> cars;
+  for (std::size_t k = 0; k < n; ++k) {
+    Scenario s;
+    s.vehicle = car;
+    s.cycle = builtin_cycle(names[rng.index(names.size())]);
+    s.name = car.name + " " + s.cycle->name;
+    s.dt_s = dt;
+    s.initial_soc = rng.uniform(0.2, 0.95);
+    s.controller.set_speed_mps = rng.uniform() < 0.5 ? std::numeric_limits<double>::quiet_NaN() : kmh_to_mps(200.0);
+    if (rng.uniform() < 0.3) s.stop.time_s = rng.uniform(0.2, 1.0) * s.cycle->duration_s();
+    cars.push_back(std::move(s));
+  }
+  return cars;
+}
+
+TEST(BatchSimulator, EveryLibraryCarsRandomDriveCyclesInLanesAreTheirOwnSimulators) {
+  const char* env = std::getenv("PGACCS_BATCH_CYCLES");
+  const std::size_t per_car = env ? static_cast<std::size_t>(std::max(1, std::atoi(env))) : 6;
+  Random rng(20261225);
+  int vehicles = 0;
+  for (const auto& e : fs::directory_iterator(test::repo_path("vehicles"))) {
+    if (e.path().extension() != ".toml" || e.path().stem().string().rfind("base_", 0) == 0) continue;
+    const VehicleParams car = load_vehicle_file(e.path().string(), nullptr);
+    const std::vector<Scenario> cars = random_cycle_trips(car, rng, per_car);
+    const std::vector<std::string> alone = summaries_alone(cars);
+    const std::string why = BatchSimulator::why_not_in_lanes(cars.front(), cars.front());
+    for (const std::string& isa : instruction_sets()) {
+      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+      BatchSimulator batch(cars);
+      batch.run();
+      EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
+      expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(cars.front().dt_s));
+      // Stops, launches and the edges of the tolerance band are the cars' own; cruising, speeding
+      // up and slowing down between them is the lanes'.
+      if (why.empty()) {
+        EXPECT_GT(batch.lane_steps(), batch.scalar_steps()) << car.name << " " << isa;
+      }
+    }
+    ++vehicles;
+  }
+  EXPECT_GE(vehicles, 8);
+}
+
 // "none" (PGACCS_SIMD=none, and the default without AVX2): every car by its own Simulator.
 TEST(BatchSimulator, WithoutLanesEveryCarRunsAloneWithItsOwnSummary) {
   const std::vector<Scenario> cars = random_trips(20261224, 5);

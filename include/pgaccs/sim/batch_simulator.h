@@ -3,11 +3,12 @@
 /// Many cars stepped in lockstep, one per SIMD lane (structure of arrays), with the same physics
 /// and the same results, bit for bit, as one Simulator each.
 ///
-/// The lanes run the free-road step of a cruising car (constant speed or pulse-and-glide, no
-/// traffic, no drive cycle, a flat road) through the same block functions the Simulator calls,
-/// instantiated over a batch of doubles (pgaccs/lanes.h). A step that leaves that path in some
-/// lane (a shift decision, a pulse-and-glide phase change, braking, a battery or grip limit, the
-/// first and the last step, a stop) is not kept for that lane: the lane's own Simulator makes it,
+/// The lanes run the step of a car with no traffic on a flat road, cruising (constant speed or
+/// pulse-and-glide) or following a drive cycle (each lane its own cycle, read before each step),
+/// through the same block functions the Simulator calls, instantiated over a batch of doubles
+/// (pgaccs/lanes.h). A step that leaves that path in some lane (a pulse-and-glide phase change, a
+/// battery or grip limit, regen cut by the charge limit, the edge of a cycle's tolerance band, the
+/// first and the last step, coming to a stop) is not kept for that lane: the lane's own Simulator makes it,
 /// from the same state, and the lane goes on from there. A car that cannot be batched at all runs
 /// as its own Simulator (a batch of one). A finished car leaves the lanes and costs nothing more.
 ///
@@ -36,9 +37,9 @@ class BatchSimulator {
   BatchSimulator& operator=(const BatchSimulator&) = delete;
 
   /// Called after every step a car's own Simulator makes (in a lane that left the fast path, or
-  /// for a car outside the lanes). The lanes' fast path changes no discrete state (gear, pulse-
-  /// and-glide phase and pulse count, action other than drive or slide), so an observer of those
-  /// sees every change here.
+  /// for a car outside the lanes). The lanes' fast path changes no pulse-and-glide phase or pulse
+  /// count, so an observer of those sees every change here. (Gear shifts, braking and holding at
+  /// rest do happen in the lanes: their counts and times are in each car's summary.)
   std::function<void(std::size_t car, const Simulator& sim)> after_scalar_step;
 
   /// Runs every car to its stop condition.
@@ -69,6 +70,7 @@ class BatchSimulator {
   void load_lane(std::size_t lane);   // the lane's Simulator's state into the lanes
   void store_lane(std::size_t lane);  // the lanes' state into the lane's Simulator
   void scalar_step(std::size_t lane);
+  void read_cycles();  // each lane's drive-cycle inputs for its next step
   [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
   void move_lane(std::size_t from, std::size_t to);
   void shadow_last_lane();
