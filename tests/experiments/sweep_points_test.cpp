@@ -60,5 +60,21 @@ TEST(SweepPoints, TogetherEachPointGetsItsRowAlone) {
   fs::remove_all(dir);
 }
 
+// The shipped drive-cycle sweep (eight cycles from four SOCs, every point in the lanes): each
+// point's row together is its row alone.
+TEST(SweepPoints, DriveCyclesTogetherEachPointGetsItsRowAlone) {
+  const SweepSpec s = load_sweep_file(test::repo_path("experiments/sweeps/cycles_soc.toml"));
+  const std::vector<SweepPoint> points = sweep_points(s);
+  ASSERT_EQ(points.size(), 32u);
+  std::vector<const SweepPoint*> all;
+  for (const SweepPoint& p : points) all.push_back(&p);
+  const std::vector<nlohmann::json> together = run_sweep_points(s, all);
+  ASSERT_EQ(together.size(), points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    EXPECT_EQ(together[k].dump(), run_sweep_point(s, points[k]).dump()) << "point " << k;
+    EXPECT_FALSE(together[k].contains("error")) << "point " << k;
+  }
+}
+
 }  // namespace
 }  // namespace pgaccs
