@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "pgaccs/io/csv_table.h"
@@ -84,15 +85,19 @@ ValidationResult run_validation(const std::vector<ValidationReferencePoint>& ref
       points.push_back(p);
     }
   }
-  // Load every car first: a bad file is an input error before any run starts.
+  // Load every car first: a bad file is an input error before any run starts. Each file once,
+  // for all its cycles (a car with two drive units builds its combined loss map as it loads).
   std::vector<Scenario> scenarios;
+  std::map<std::string, VehicleParams> cars;
   for (const ValidationReferencePoint& p : points) {
     const fs::path file = fs::path(o.vehicles_dir) / (p.vehicle + ".toml");
     if (!fs::exists(file)) {
       throw InputError(fmt::format("{}: no vehicle file for '{}' ({})", file.string(), p.vehicle, p.source));
     }
+    auto car = cars.find(p.vehicle);
+    if (car == cars.end()) car = cars.emplace(p.vehicle, load_vehicle_file(file.string(), nullptr)).first;
     Scenario s;
-    s.vehicle = load_vehicle_file(file.string(), nullptr);
+    s.vehicle = car->second;
     s.cycle = builtin_cycle(p.cycle);
     s.name = p.vehicle + " " + p.cycle;
     s.dt_s = o.dt_s;

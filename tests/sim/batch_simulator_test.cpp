@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -124,20 +125,50 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
   EXPECT_GE(vehicles, 8);
 }
 
-// Random drive-cycle trips: each lane its own built-in cycle (all of them in turn), whole or cut
-// short, from its own SOC, at a time step drawn per batch; every car of the library with its own
-// batch (PGACCS_BATCH_CYCLES trips a car, default 6), on every instruction set.
-std::vector<Scenario> random_cycle_trips(const VehicleParams& car, Random& rng, std::size_t n) {
+// A cycle outside the catalogue: breakpoints 0.3-5 s apart, stops of random length, speeds up to
+// 130 km/h reached at up to 3.5 m/s^2 (beyond what some cars can follow), a start at speed or at
+// rest, and either regulation's tolerance.
+DriveCycle random_cycle(Random& rng) {
+  std::vector<double> t{0.0}, v{rng.uniform() < 0.5 ? 0.0 : rng.uniform(0.0, 30.0)};
+  const double end_s = rng.uniform(100.0, 600.0);
+  while (t.back() < end_s) {
+    const double step_s = rng.uniform(0.3, 5.0);
+    double next = 0.0;
+    if (rng.uniform() < 0.1 && v.back() < 3.0) {
+      next = 0.0;  // stand (or come to rest)
+    } else {
+      const double a = rng.uniform(0.1, 3.5);
+      next = std::clamp(v.back() + rng.uniform(-a, a) * step_s, 0.0, 130.0 / 3.6);
+    }
+    t.push_back(t.back() + step_s);
+    v.push_back(next);
+  }
+  DriveCycle c;
+  c.name = "random";
+  c.profile = SpeedProfile(std::move(t), std::move(v));
+  if (rng.uniform() < 0.5) c.tolerance.speed_mps = 2.0 * 0.44704;  // 2 mi/h (else 2 km/h)
+  return c;
+}
+
+// Random drive-cycle trips: each lane its own cycle (a built-in one, or one of random_cycle's),
+// whole or cut short, from its own SOC and speed, at a time step drawn per batch; every car of the
+// library with its own batch (PGACCS_BATCH_CYCLES trips a car, default 6) and, drawn per car, its
+// brake strategy and whether the inverter stays on at zero torque; on every instruction set.
+std::vector<Scenario> random_cycle_trips(const VehicleParams& library_car, Random& rng, std::size_t n) {
   static const std::vector<std::string> names = builtin_cycle_names();
   const double dt = std::array<double, 4>{0.01, 0.02, 0.05, 0.1}[rng.index(4)];
+  VehicleParams car = library_car;
+  if (rng.uniform() < 0.25) car.brakes.strategy = BrakeStrategy::HydraulicOnly;
+  if (rng.uniform() < 0.25) car.motor.inverter_on_at_zero_torque = !car.motor.inverter_on_at_zero_torque;
   std::vector<Scenario> cars;
   for (std::size_t k = 0; k < n; ++k) {
     Scenario s;
     s.vehicle = car;
-    s.cycle = builtin_cycle(names[rng.index(names.size())]);
+    s.cycle = rng.uniform() < 0.5 ? builtin_cycle(names[rng.index(names.size())]) : random_cycle(rng);
     s.name = car.name + " " + s.cycle->name;
     s.dt_s = dt;
     s.initial_soc = rng.uniform(0.2, 0.95);
+    s.initial_speed_mps = s.cycle->profile.speed_mps(0.0);
     s.controller.set_speed_mps = rng.uniform() < 0.5 ? std::numeric_limits<double>::quiet_NaN() : kmh_to_mps(200.0);
     if (rng.uniform() < 0.3) s.stop.time_s = rng.uniform(0.2, 1.0) * s.cycle->duration_s();
     cars.push_back(std::move(s));
