@@ -260,6 +260,7 @@ void BatchSimulator::move_lane(std::size_t from, std::size_t to) {
   PGACCS_LANE_INPUTS(PGACCS_LANE_MOVE)
 #undef PGACCS_LANE_MOVE
   L.car[to] = L.car[from];
+  L.cycle[to] = L.cycle[from];
 }
 
 // The lanes after the last running one, up to the end of its register, hold copies of it: they
@@ -280,20 +281,49 @@ void BatchSimulator::scalar_step(std::size_t i) {
   if (after_scalar_step) after_scalar_step(k, cars_[k]);
 }
 
+// The lanes' distinct drive cycles (lanes on equal cycles share one, see CycleAtStep).
+void BatchSimulator::find_cycles() {
+  BatchLanes& L = *lanes_;
+  L.cycles.clear();
+  for (std::size_t i = 0; i < L.active; ++i) {
+    const SpeedProfile& profile = cars_[L.car[i]].scenario_.cycle->profile;
+    auto same = std::find_if(L.cycles.begin(), L.cycles.end(), [&](const CycleAtStep& c) {
+      return c.profile->times_s() == profile.times_s() && c.profile->speeds_mps() == profile.speeds_mps();
+    });
+    if (same == L.cycles.end()) same = L.cycles.insert(same, CycleAtStep{&profile});
+    L.cycle[i] = static_cast<std::size_t>(same - L.cycles.begin());
+  }
+}
+
 // Each lane's drive cycle at its step: the reference the Simulator's step reads (the speed now, the
 // slope over the step) and the speed at the step's end (its tolerance check), by the cycle's own
-// look-ups. The cursors are the cars' own; a look-up's value does not depend on where its cursor
-// starts, so a step the car then makes itself reads the same.
+// look-ups, once a step for all the lanes on that cycle. A look-up's value does not depend on its
+// cursor, so a step the car then makes itself reads the same. (A step that does not start at a
+// whole step, which only a car's last can, looks its cycle up alone.)
 void BatchSimulator::read_cycles() {
   BatchLanes& L = *lanes_;
+  const double dt = cars_[L.car[0]].scenario_.dt_s;  // (the lanes share their step)
   for (std::size_t i = 0; i < L.active; ++i) {
-    Simulator& sim = cars_[L.car[i]];
-    const SpeedProfile& cycle = sim.scenario_.cycle->profile;
-    const double dt = sim.scenario_.dt_s;
-    const SpeedSample ref = cycle.at(L.t_s[i], dt, sim.cycle_cursor_);
-    L.cycle_v_mps[i] = ref.v_mps;
-    L.cycle_accel_mps2[i] = ref.accel_mps2;
-    L.cycle_v_end_mps[i] = cycle.speed_mps((L.steps[i] + 1.0) * dt, sim.tolerance_cursor_);  // t after a whole step
+    const double n = L.steps[i];
+    CycleAtStep& c = L.cycles[L.cycle[i]];
+    if (L.t_s[i] != n * dt) {
+      Simulator& sim = cars_[L.car[i]];
+      const SpeedSample ref = c.profile->at(L.t_s[i], dt, sim.cycle_cursor_);
+      L.cycle_v_mps[i] = ref.v_mps;
+      L.cycle_accel_mps2[i] = ref.accel_mps2;
+      L.cycle_v_end_mps[i] = c.profile->speed_mps((n + 1.0) * dt, sim.tolerance_cursor_);
+      continue;
+    }
+    if (c.steps != n) {
+      const SpeedSample ref = c.profile->at(n * dt, dt, c.cursor);
+      c.v_mps = ref.v_mps;
+      c.accel_mps2 = ref.accel_mps2;
+      c.v_end_mps = c.profile->speed_mps((n + 1.0) * dt, c.end_cursor);  // t after a whole step
+      c.steps = n;
+    }
+    L.cycle_v_mps[i] = c.v_mps;
+    L.cycle_accel_mps2[i] = c.accel_mps2;
+    L.cycle_v_end_mps[i] = c.v_end_mps;
   }
   const std::size_t end = (L.active + width_ - 1) / width_ * width_;
   for (std::size_t i = L.active; i < end; ++i) {  // the shadows' (see shadow_last_lane)
@@ -350,6 +380,7 @@ void BatchSimulator::run() {
   LaneModel model;
   model.scenario = &shared;
   model.follows_cycle = shared.cycle.has_value();
+  if (model.follows_cycle) find_cycles();
   model.max_motor_loss_W = first->max_motor_loss_W_;
   for (int k = 1; k <= shared.vehicle.gearbox.gear_count(); ++k) {
     model.overall_ratio.push_back(overall_ratio(shared.vehicle.gearbox, k));

@@ -87,6 +87,16 @@ using LaneArray = std::vector<double, xsimd::aligned_allocator<double, 64>>;
   X(rd_hi_ohm) X(rc_lo_ohm) X(rc_hi_ohm) X(max_steps) X(ended)                          \
   X(cycle_v_mps) X(cycle_accel_mps2) X(cycle_v_end_mps) X(cycle_tolerance_mps)
 
+// A drive cycle at a whole step n (t = n dt), by the cycle's own look-ups: its speed, its mean
+// slope over [t, t + dt] and its speed at t + dt's whole step, what a car's step at t reads. The
+// lanes step in lockstep, so the lanes on one cycle are at the same step: one look-up serves them.
+struct CycleAtStep {
+  const SpeedProfile* profile = nullptr;  // the first lane's (the others' are equal to it)
+  double steps = -1.0;                    // n of the values below (-1: none yet)
+  double v_mps = 0.0, accel_mps2 = 0.0, v_end_mps = 0.0;
+  std::size_t cursor = 0, end_cursor = 0;
+};
+
 struct BatchLanes {
 #define PGACCS_LANE_ARRAY(name, ...) LaneArray name;
   PGACCS_LANE_STATE(PGACCS_LANE_ARRAY)
@@ -96,6 +106,8 @@ struct BatchLanes {
 #undef PGACCS_LANE_ARRAY
   LaneArray scalar;                  // 1: the lane's step left the fast path; its car makes it
   std::vector<std::size_t> car;      // which car each lane holds
+  std::vector<std::size_t> cycle;    // which of `cycles` each lane follows
+  std::vector<CycleAtStep> cycles;
   std::size_t active = 0;            // lanes [0, active) hold cars still running
   // What the last step saw, so that the lanes are scanned only when there is something to find:
   bool any_scalar = false;           // a lane is flagged in `scalar`
@@ -108,6 +120,7 @@ struct BatchLanes {
 #undef PGACCS_LANE_RESIZE
     scalar.assign(n, 0.0);
     car.assign(n, 0);
+    cycle.assign(n, 0);
   }
 };
 

@@ -70,6 +70,7 @@ class BatchSimulator {
   void load_lane(std::size_t lane);   // the lane's Simulator's state into the lanes
   void store_lane(std::size_t lane);  // the lanes' state into the lane's Simulator
   void scalar_step(std::size_t lane);
+  void find_cycles();  // the lanes' distinct drive cycles
   void read_cycles();  // each lane's drive-cycle inputs for its next step
   [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
   void move_lane(std::size_t from, std::size_t to);
