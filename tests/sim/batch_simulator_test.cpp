@@ -1,7 +1,8 @@
 // The batch engine (sim/batch_simulator.h) gives each car the summary its own Simulator gives, bit
 // for bit, on every instruction set: on every shipped scenario, and on a seeded random population
 // of free-road trips over the documented class (pulse-and-glide and constant speed, set and
-// initial speeds, SOC, PnG slopes and band, time step, stop by distance or time).
+// initial speeds, SOC, PnG slopes and band, time step, stop by distance or time) and of drive-cycle
+// trips (built-in cycles and random ones, with stands, on every library car).
 
 #include <gtest/gtest.h>
 
@@ -151,9 +152,10 @@ DriveCycle random_cycle(Random& rng) {
 }
 
 // Random drive-cycle trips: each lane its own cycle (a built-in one, or one of random_cycle's),
-// whole or cut short, from its own SOC and speed, at a time step drawn per batch; every car of the
-// library with its own batch (PGACCS_BATCH_CYCLES trips a car, default 6) and, drawn per car, its
-// brake strategy and whether the inverter stays on at zero torque; on every instruction set.
+// whole or cut short (by time or distance), from its own SOC and speed, at a time step drawn per
+// batch; every car of the library with its own batch (PGACCS_BATCH_CYCLES trips a car, default 6)
+// and, drawn per car, its brake strategy and whether the inverter stays on at zero torque; on
+// every instruction set.
 std::vector<Scenario> random_cycle_trips(const VehicleParams& library_car, Random& rng, std::size_t n) {
   static const std::vector<std::string> names = builtin_cycle_names();
   const double dt = std::array<double, 4>{0.01, 0.02, 0.05, 0.1}[rng.index(4)];
@@ -171,6 +173,9 @@ std::vector<Scenario> random_cycle_trips(const VehicleParams& library_car, Rando
     s.initial_speed_mps = s.cycle->profile.speed_mps(0.0);
     s.controller.set_speed_mps = rng.uniform() < 0.5 ? std::numeric_limits<double>::quiet_NaN() : kmh_to_mps(200.0);
     if (rng.uniform() < 0.3) s.stop.time_s = rng.uniform(0.2, 1.0) * s.cycle->duration_s();
+    if (rng.uniform() < 0.15) s.stop.distance_m = rng.uniform(0.1, 1.0) * s.cycle->distance_m();
+    // (A cruise mode has no say on a cycle: the cycle driver follows it.)
+    if (rng.uniform() < 0.3) s.controller.cruise = CruiseMode::PulseAndGlide;
     cars.push_back(std::move(s));
   }
   return cars;
