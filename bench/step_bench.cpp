@@ -165,10 +165,10 @@ void time_cars_in_lanes(benchmark::State& state, const std::vector<Scenario>& ca
 
 void BM_PngTripsAlone(benchmark::State& state) { time_cars_alone(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
 // 10: one thread's share of the paper's swarm of 20 on two cores; 64: the most a share holds.
-BENCHMARK(BM_PngTripsAlone)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngTripsAlone)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_PngTripsBatch(benchmark::State& state) { time_cars_in_lanes(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
-BENCHMARK(BM_PngTripsBatch)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PngTripsBatch)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // N drive-cycle trips of one car (the default D-class sedan) at dt = 0.01 s, as validation runs
 // them: UDDS, HWFET, WLTC class 3b and US06 in turn, each from its own SOC. Alone and in the lanes.
@@ -187,10 +187,10 @@ std::vector<Scenario> cycle_trips(std::size_t n) {
 }
 
 void BM_CycleTripsAlone(benchmark::State& state) { time_cars_alone(state, cycle_trips(static_cast<std::size_t>(state.range(0)))); }
-BENCHMARK(BM_CycleTripsAlone)->Arg(2)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CycleTripsAlone)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_CycleTripsBatch(benchmark::State& state) { time_cars_in_lanes(state, cycle_trips(static_cast<std::size_t>(state.range(0)))); }
-BENCHMARK(BM_CycleTripsBatch)->Arg(2)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CycleTripsBatch)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
 // Experiment C's search: IGPSO with the paper's 20 x 20 on the 5 km PnG trip, all cores.
 void BM_IgpsoPaperBudget(benchmark::State& state) {

@@ -354,14 +354,14 @@ void BatchSimulator::run() {
     if (!first) first = &cars_[k];
     in_lanes.push_back(k);
   }
-  for (std::size_t k : alone) {
-    Simulator& sim = cars_[k];
-    while (!sim.done()) {
-      sim.advance();
-      ++scalar_steps_;
-      if (after_scalar_step) after_scalar_step(k, sim);
-    }
+  // A car alone in a register costs more than alone (a register's step costs 1.5-1.8 car-steps,
+  // docs/batch-engine.md): one car that could use the lanes runs alone, as does the last one
+  // left in them (below).
+  if (in_lanes.size() == 1) {
+    alone.push_back(in_lanes.front());
+    in_lanes.clear();
   }
+  for (std::size_t k : alone) run_alone(k);
   lane_cars_ = in_lanes.size();
   if (in_lanes.empty()) return;
 
@@ -414,7 +414,21 @@ void BatchSimulator::run() {
       --L.active;
       if (i != L.active) move_lane(L.active, i);
     }
+    if (L.active == 1) {
+      store_lane(0);  // the last car finishes alone
+      run_alone(L.car[0]);
+      L.active = 0;
+    }
     if (L.active != before && L.active > 0) shadow_last_lane();
+  }
+}
+
+void BatchSimulator::run_alone(std::size_t k) {
+  Simulator& sim = cars_[k];
+  while (!sim.done()) {
+    sim.advance();
+    ++scalar_steps_;
+    if (after_scalar_step) after_scalar_step(k, sim);
   }
 }
 

@@ -118,7 +118,8 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
       BatchSimulator batch(cars);
       batch.run();
       const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
-      EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
+      // (A lone car runs alone: it would be slower in the lanes.)
+      EXPECT_EQ(batch.lane_cars(), why.empty() && cars.size() > 1 ? cars.size() : 0u) << car.name << ": " << why;
       expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(dt));
     }
     ++vehicles;
@@ -196,17 +197,38 @@ TEST(BatchSimulator, EveryLibraryCarsRandomDriveCyclesInLanesAreTheirOwnSimulato
       ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
       BatchSimulator batch(cars);
       batch.run();
-      EXPECT_EQ(batch.lane_cars(), why.empty() ? cars.size() : 0u) << car.name << ": " << why;
+      // (A lone car runs alone: it would be slower in the lanes.)
+      EXPECT_EQ(batch.lane_cars(), why.empty() && cars.size() > 1 ? cars.size() : 0u) << car.name << ": " << why;
       expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(cars.front().dt_s));
-      // Stops, launches and the edges of the tolerance band are the cars' own; cruising, speeding
-      // up and slowing down between them is the lanes'.
-      if (why.empty()) {
-        EXPECT_GT(batch.lane_steps(), batch.scalar_steps()) << car.name << " " << isa;
+      if (why.empty() && cars.size() > 1) {
+        EXPECT_GT(batch.lane_steps(), 0) << car.name << " " << isa;
       }
     }
     ++vehicles;
   }
   EXPECT_GE(vehicles, 8);
+}
+
+// UDDS stands still for a fifth of its time: there the car is held in the lanes, and only coming to
+// rest, the first and last steps and the edges of the tolerance band are the cars' own.
+TEST(BatchSimulator, OnACycleTheLanesHoldTheCarAtRest) {
+  std::vector<Scenario> cars;
+  for (int k = 0; k < 8; ++k) {
+    Scenario s = test::shipped("udds_dclass");
+    s.initial_soc = 0.5 + 0.05 * k;
+    cars.push_back(s);
+  }
+  const std::vector<std::string> alone = summaries_alone(cars);
+  for (const std::string& isa : instruction_sets()) {
+    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+    BatchSimulator batch(cars);
+    batch.run();
+    ASSERT_EQ(batch.lane_cars(), cars.size()) << isa;
+    expect_summaries(batch, alone, isa);
+    const Summary s = batch.car(0).summary();
+    EXPECT_GT(s.time_hold_s, 0.15 * s.duration_s) << isa;
+    EXPECT_LT(static_cast<double>(batch.scalar_steps()), 0.01 * static_cast<double>(batch.lane_steps())) << isa;
+  }
 }
 
 // "none" (PGACCS_SIMD=none, and the default without AVX2): every car by its own Simulator.
@@ -251,6 +273,26 @@ TEST(BatchSimulator, CarsOfAnotherVehicleRunAloneAndTheReasonIsSaid) {
   EXPECT_EQ(batch.lane_cars(), 2u);
   EXPECT_EQ(test::summary_text(batch.car(1).summary()), test::summary_text(simulate(heavier, RunOptions::summary_only()).summary));
   EXPECT_EQ(test::summary_text(batch.car(2).summary()), test::summary_text(batch.car(0).summary()));
+}
+
+// A car that would be alone in the lanes runs alone (one register's step costs more than one car's),
+// and so does the last car left in them: the same summaries either way.
+TEST(BatchSimulator, ALoneCarRunsAloneAndTheLastCarFinishesAlone) {
+  const Scenario c = test::shipped("c_png_trip");
+  BatchSimulator one({c});
+  one.run();
+  EXPECT_EQ(one.lane_cars(), 0u);
+  EXPECT_EQ(one.lane_steps(), 0);
+  EXPECT_EQ(test::summary_text(one.car(0).summary()), test::summary_text(simulate(c, RunOptions::summary_only()).summary));
+  Scenario longer = c;
+  longer.stop.distance_m = 2.0 * c.stop.distance_m;
+  BatchSimulator two({c, longer});
+  two.run();
+  EXPECT_EQ(two.lane_cars(), 2u);
+  // The longer trip's second half is its own.
+  EXPECT_GT(two.scalar_steps(), one.car(0).summary().steps / 2);
+  EXPECT_EQ(test::summary_text(two.car(0).summary()), test::summary_text(one.car(0).summary()));
+  EXPECT_EQ(test::summary_text(two.car(1).summary()), test::summary_text(simulate(longer, RunOptions::summary_only()).summary));
 }
 
 // The PnG fitness in lanes is evaluate_pulse_glide's, point by point, over experiment C's search box

@@ -48,7 +48,9 @@ class BatchSimulator {
   [[nodiscard]] std::size_t size() const noexcept { return cars_.size(); }
   /// Car k (its state once run() has returned: summary(), pulse_glide_state(), ...).
   [[nodiscard]] const Simulator& car(std::size_t k) const noexcept { return cars_[k]; }
-  /// How many cars ran in the lanes (the others ran alone).
+  /// How many cars ran in the lanes (the others ran alone: those outside the lanes' class or unlike
+  /// the batch's first, and a car that would be alone in them). The last car left in the lanes
+  /// finishes alone.
   [[nodiscard]] std::size_t lane_cars() const noexcept { return lane_cars_; }
   /// Car-steps made in the lanes and by the cars' own Simulators (the scalar path).
   [[nodiscard]] long long lane_steps() const noexcept { return lane_steps_; }
@@ -70,6 +72,7 @@ class BatchSimulator {
   void load_lane(std::size_t lane);   // the lane's Simulator's state into the lanes
   void store_lane(std::size_t lane);  // the lanes' state into the lane's Simulator
   void scalar_step(std::size_t lane);
+  void run_alone(std::size_t car);  // car k by its own Simulator to its stop
   void find_cycles();  // the lanes' distinct drive cycles
   void read_cycles();  // each lane's drive-cycle inputs for its next step
   [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
