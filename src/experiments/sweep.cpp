@@ -259,31 +259,15 @@ std::vector<nlohmann::json> run_sweep_points(const SweepSpec& s, const std::vect
       rows.back()["error"] = e.what();
     }
   }
-  // Points whose car, step and controller are the same share one batch (a speed or band axis);
-  // a point outside the lanes' class is a batch of its own and runs alone.
-  std::vector<std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    auto g = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& group) {
-      return BatchSimulator::why_not_in_lanes(scenarios[i], scenarios[group.front()]).empty();
-    });
-    if (g == groups.end()) {
-      groups.push_back({i});
-    } else {
-      g->push_back(i);
-    }
-  }
-  for (const std::vector<std::size_t>& group : groups) {
-    std::vector<Scenario> cars;
-    cars.reserve(group.size());
-    for (std::size_t i : group) cars.push_back(std::move(scenarios[i]));  // (grouped already: not read again)
-    BatchSimulator batch(std::move(cars));
-    batch.run();
-    for (std::size_t j = 0; j < group.size(); ++j) {
-      const std::size_t k = row_of[group[j]];
-      RunResult r;
-      r.summary = batch.car(j).summary();
-      finish_scenario_row(s, batch.car(j).scenario(), r, *points[k], dir, rows[k]);
-    }
+  // Points whose car, step and controller are the same share lanes (a speed or band axis); a
+  // point outside the lanes' class, or with no other point alike, runs alone.
+  BatchSimulator batch(std::move(scenarios));
+  batch.run();
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    const std::size_t k = row_of[i];
+    RunResult r;
+    r.summary = batch.car(i).summary();
+    finish_scenario_row(s, batch.car(i).scenario(), r, *points[k], dir, rows[k]);
   }
   return rows;
 }

@@ -340,31 +340,41 @@ bool BatchSimulator::lane_done(std::size_t i) const noexcept {
 }
 
 void BatchSimulator::run() {
-  // Which cars share the lanes: those of the free-road class that match the first such car.
-  std::vector<std::size_t> in_lanes, alone;
-  const Simulator* first = nullptr;
+  // Which cars share lanes: those of the lanes' class, in groups of cars alike (as each group's
+  // first car decides), one group after another. A car alone in a register costs more than alone
+  // (a register's step costs 1.5-1.8 car-steps, docs/batch-engine.md): a group of one runs alone,
+  // as does the last car left in the lanes (run_lanes).
   const InstructionSet& isa = chosen();
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> alone;
   for (std::size_t k = 0; k < cars_.size(); ++k) {
     const Scenario& s = cars_[k].scenario();
-    if (!isa.step || cars_[k].done() ||
-        (first ? !why_not_in_lanes(s, first->scenario()).empty() : !outside_lanes(s).empty())) {
+    if (!isa.step || cars_[k].done() || !outside_lanes(s).empty()) {
       alone.push_back(k);
       continue;
     }
-    if (!first) first = &cars_[k];
-    in_lanes.push_back(k);
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& group) {
+      return why_not_in_lanes(s, cars_[group.front()].scenario()).empty();
+    });
+    if (g == groups.end()) {
+      groups.push_back({k});
+    } else {
+      g->push_back(k);
+    }
   }
-  // A car alone in a register costs more than alone (a register's step costs 1.5-1.8 car-steps,
-  // docs/batch-engine.md): one car that could use the lanes runs alone, as does the last one
-  // left in them (below).
-  if (in_lanes.size() == 1) {
-    alone.push_back(in_lanes.front());
-    in_lanes.clear();
+  for (const std::vector<std::size_t>& group : groups) {
+    if (group.size() == 1) alone.push_back(group.front());
   }
   for (std::size_t k : alone) run_alone(k);
-  lane_cars_ = in_lanes.size();
-  if (in_lanes.empty()) return;
+  for (const std::vector<std::size_t>& group : groups) {
+    if (group.size() > 1) run_lanes(group);
+  }
+}
 
+void BatchSimulator::run_lanes(const std::vector<std::size_t>& in_lanes) {
+  const InstructionSet& isa = chosen();
+  lane_cars_ += in_lanes.size();
+  const Simulator* first = &cars_[in_lanes.front()];
   BatchLanes& L = *lanes_;
   const std::size_t padded = (in_lanes.size() + isa.width - 1) / isa.width * isa.width;
   L.resize(padded);

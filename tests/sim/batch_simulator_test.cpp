@@ -275,6 +275,29 @@ TEST(BatchSimulator, CarsOfAnotherVehicleRunAloneAndTheReasonIsSaid) {
   EXPECT_EQ(test::summary_text(batch.car(2).summary()), test::summary_text(batch.car(0).summary()));
 }
 
+// Cars alike share lanes group by group, in any order in the batch: a mixed list of two cars and
+// their drive-cycle and free-road trips gives every car its own summary.
+TEST(BatchSimulator, CarsAlikeShareLanesGroupByGroup) {
+  std::vector<Scenario> cars = random_trips(20261226, 12);
+  for (std::size_t k = 0; k < cars.size(); k += 3) cars[k].vehicle.body.mass_kg += 300.0;  // a second car
+  Random rng(20261227);
+  for (const Scenario& s : random_cycle_trips(cars.front().vehicle, rng, 5)) cars.push_back(s);
+  Scenario one_of_a_kind = cars[1];
+  one_of_a_kind.vehicle.body.road_load.frontal_area_m2 += 0.1;
+  cars.push_back(one_of_a_kind);
+  std::reverse(cars.begin(), cars.end());
+  const std::vector<std::string> alone = summaries_alone(cars);
+  for (const std::string& isa : instruction_sets()) {
+    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+    BatchSimulator batch(cars);
+    batch.run();
+    expect_summaries(batch, alone, isa);
+    // The four heavier trips, the eight others and the cycles (each its own dt drawn for the batch)
+    // share lanes; the one of a kind runs alone.
+    EXPECT_EQ(batch.lane_cars(), cars.size() - 1) << isa;
+  }
+}
+
 // A car that would be alone in the lanes runs alone (one register's step costs more than one car's),
 // and so does the last car left in them: the same summaries either way.
 TEST(BatchSimulator, ALoneCarRunsAloneAndTheLastCarFinishesAlone) {

@@ -9,8 +9,10 @@
 /// (pgaccs/lanes.h). A step that leaves that path in some lane (a pulse-and-glide phase change, a
 /// battery or grip limit, regen cut by the charge limit, the edge of a cycle's tolerance band, the
 /// first and the last step, coming to a stop) is not kept for that lane: the lane's own Simulator makes it,
-/// from the same state, and the lane goes on from there. A car that cannot be batched at all runs
-/// as its own Simulator (a batch of one). A finished car leaves the lanes and costs nothing more.
+/// from the same state, and the lane goes on from there. Cars alike (the same car, step and
+/// controller: every parameter the lanes' step reads) share lanes, group by group; a car that
+/// cannot be batched at all, or has no other like it, runs as its own Simulator. A finished car
+/// leaves the lanes and costs nothing more, and the last one left finishes alone.
 ///
 /// The instruction set (AVX-512, AVX2 or SSE2) is chosen at run time; every path gives the same
 /// bits (no FMA contraction anywhere).
@@ -48,15 +50,14 @@ class BatchSimulator {
   [[nodiscard]] std::size_t size() const noexcept { return cars_.size(); }
   /// Car k (its state once run() has returned: summary(), pulse_glide_state(), ...).
   [[nodiscard]] const Simulator& car(std::size_t k) const noexcept { return cars_[k]; }
-  /// How many cars ran in the lanes (the others ran alone: those outside the lanes' class or unlike
-  /// the batch's first, and a car that would be alone in them). The last car left in the lanes
-  /// finishes alone.
+  /// How many cars ran in the lanes (the others ran alone: those outside the lanes' class, and
+  /// those with no other car alike in the batch).
   [[nodiscard]] std::size_t lane_cars() const noexcept { return lane_cars_; }
   /// Car-steps made in the lanes and by the cars' own Simulators (the scalar path).
   [[nodiscard]] long long lane_steps() const noexcept { return lane_steps_; }
   [[nodiscard]] long long scalar_steps() const noexcept { return scalar_steps_; }
 
-  /// Why scenario s cannot share lanes with `first` (the batch's first car), or "" if it can.
+  /// Why scenario s cannot share lanes with `first` (another car of the batch), or "" if it can.
   [[nodiscard]] static std::string why_not_in_lanes(const Scenario& s, const Scenario& first);
   /// The instruction set the lanes use on this machine: "avx512", "avx2", "sse2", or "none" (every
   /// car runs alone: the default on a machine with neither AVX-512 nor AVX2).
@@ -73,6 +74,7 @@ class BatchSimulator {
   void store_lane(std::size_t lane);  // the lanes' state into the lane's Simulator
   void scalar_step(std::size_t lane);
   void run_alone(std::size_t car);  // car k by its own Simulator to its stop
+  void run_lanes(const std::vector<std::size_t>& cars);  // cars alike, in the lanes, to their stops
   void find_cycles();  // the lanes' distinct drive cycles
   void read_cycles();  // each lane's drive-cycle inputs for its next step
   [[nodiscard]] bool lane_done(std::size_t lane) const noexcept;
