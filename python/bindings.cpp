@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -22,6 +23,8 @@
 #include "pgaccs/version.h"
 #include "pgaccs/opt/igpso.h"
 #include "pgaccs/opt/pulse_glide_problem.h"
+#include "pgaccs/opt/search_space.h"
+#include "pgaccs/sim/batch_simulator.h"
 #include "pgaccs/sim/simulator.h"
 #include "pgaccs/units.h"
 
@@ -256,6 +259,37 @@ PYBIND11_MODULE(_pgaccs, m) {
           });
           return py::make_tuple(trace_dict(r.trace), summary_json(r.summary).dump());
         }, py::arg("scenario"), py::arg("trace") = true, py::arg("trace_every") = 1);
+
+  // Many runs' summaries: shares of at most 64 runs over the threads, each share one batch (its
+  // cars alike in the SIMD lanes), so each summary is the one the run gets alone, on any count of
+  // threads.
+  m.def("_run_many", [](const std::vector<Scenario>& cars, int threads) {
+          guarded([&] {
+            if (threads < 0) throw InputError("threads = " + std::to_string(threads) + " must be >= 0 (0: every core)");
+            for (std::size_t k = 0; k < cars.size(); ++k) {
+              try {
+                validate_scenario(cars[k]);
+              } catch (const InputError& e) {
+                throw InputError("scenario " + std::to_string(k) + " (" + cars[k].name + "): " + e.what());
+              }
+            }
+          });
+          std::vector<std::string> summaries(cars.size());
+          {
+            py::gil_scoped_release release;
+            const auto workers = static_cast<std::size_t>(worker_count(threads));
+            const std::size_t share = std::clamp<std::size_t>((cars.size() + workers - 1) / workers, 1, kFitnessBatch);
+            const std::size_t shares = (cars.size() + share - 1) / share;
+            parallel_for(shares, threads, [&](std::size_t k) {
+              const std::size_t begin = k * share, end = std::min(cars.size(), begin + share);
+              BatchSimulator batch(std::vector<Scenario>(cars.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                         cars.begin() + static_cast<std::ptrdiff_t>(end)));
+              batch.run();
+              for (std::size_t j = 0; j < batch.size(); ++j) summaries[begin + j] = summary_json(batch.car(j).summary()).dump();
+            });
+          }
+          return summaries;
+        }, py::arg("scenarios"), py::arg("threads") = 0);
 
   m.def("_zero_torque_loss_band", [](const std::string& fits_csv, const std::string& road_load_csv,
                                      const std::string& vehicle_file, const std::string& vehicle, double speed_mps) {

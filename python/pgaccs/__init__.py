@@ -7,6 +7,7 @@ summary as a dict), IGPSO, sweeps (local or on Dask).
     s.controller.pulse_glide.glide_accel_mps2 = -0.1   # or by attribute
     r = pgaccs.run(s)
     r.trace["v_kmh"], r.summary["soc_cost"], r.dataframe()
+    pgaccs.run_many([s, "scenarios/c_cc_trip.toml"])   # many summaries at once (SIMD lanes)
 
     pgaccs.Scenario()                            # the paper's D-class sedan, built in code
     print(s.to_toml())                           # the scenario as a file
@@ -16,7 +17,7 @@ import json
 import math
 import os
 from dataclasses import dataclass
-from typing import Callable, Dict, Sequence, Union
+from typing import Callable, Dict, List, Sequence, Union
 
 import numpy as np
 
@@ -25,7 +26,7 @@ from ._pgaccs import Fitness, IgpsoParams, nedc
 
 __version__ = _pgaccs.__version__
 
-__all__ = ["Scenario", "load_scenario", "run", "igpso", "png_fitness", "optimize_png", "nedc", "read_trace",
+__all__ = ["Scenario", "load_scenario", "run", "run_many", "igpso", "png_fitness", "optimize_png", "nedc", "read_trace",
            "sweep", "MODES", "ACTIONS", "__version__"]
 
 #: The trace's `mode` and `action` values (strings, from run() and from read_trace() alike).
@@ -273,6 +274,19 @@ def run(scenario: Union[str, Scenario], trace: bool = True, trace_every: int = 1
         columns["mode"] = np.asarray([MODES[int(c)] for c in columns["mode"]], dtype=str)
         columns["action"] = np.asarray([ACTIONS[int(c)] for c in columns["action"]], dtype=str)
     return Result(trace=columns, summary=json.loads(summary))
+
+
+def run_many(scenarios: Sequence[Union[str, Scenario]], threads: int = 0) -> List[dict]:
+    """Runs many scenarios (Scenarios, or paths of scenario files) to their stop conditions, on
+    `threads` threads (0: every core), and returns their summaries in order: each the dict that
+    `run(s, trace=False).summary` gives, to the last digit. Runs of one car, step and controller
+    without traffic (set speeds, PnG settings, starting speed and SOC, trip lengths, drive cycles)
+    run together in the batch engine's SIMD lanes (docs/batch-engine.md); the others alone.
+    Raises ValueError naming the first scenario that is refused (its index and name)."""
+    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 0:
+        raise ValueError(f"threads = {threads!r} must be a whole number >= 0 (0: every core)")
+    cars = [_core(load_scenario(s) if isinstance(s, str) else s) for s in scenarios]
+    return [json.loads(s) for s in _pgaccs._run_many(cars, threads)]
 
 
 def png_fitness(trip: Union[str, Scenario], objective: str = "trip_soc_cost") -> Fitness:

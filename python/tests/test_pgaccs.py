@@ -324,3 +324,22 @@ def test_compare_reads_an_optimisation_folder(tmp_path):
     assert r.returncode == 0, r.stderr
     r = subprocess.run([CLI, "plot", str(tmp_path / "c")], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_run_many_gives_each_run_its_own_summary_on_any_thread_count():
+    base = pgaccs.load_scenario(scenario("c_png_trip"))
+    trips = []
+    for v in (40, 60, 80, 100, 120):
+        s = base.copy()
+        s["controller.set_speed_kmh"] = v
+        s["start.speed_kmh"] = v
+        trips.append(s)
+    trips += [scenario("udds_dclass"), scenario("a2_cut_in")]  # paths; a cycle, and traffic (alone)
+    many = pgaccs.run_many(trips, threads=1)
+    assert len(many) == len(trips)
+    assert many == pgaccs.run_many(trips, threads=2)
+    for trip, summary in zip(trips, many):
+        assert summary == pgaccs.run(trip, trace=False).summary
+    assert pgaccs.run_many([]) == []
+    with pytest.raises(ValueError, match="threads"):
+        pgaccs.run_many(trips, threads=-1)
