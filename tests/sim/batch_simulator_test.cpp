@@ -73,23 +73,32 @@ void expect_summaries(const BatchSimulator& batch, const std::vector<std::string
   }
 }
 
+// On each instruction set the machine has: the cars as one batch, each car's summary its own
+// Simulator's; then what the test adds, check(batch, isa).
+template <class Check>
+void on_every_instruction_set(const std::vector<Scenario>& cars, const std::string& what, Check check) {
+  const std::vector<std::string> alone = summaries_alone(cars);
+  for (const std::string& isa : instruction_sets()) {
+    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
+    BatchSimulator batch(cars);
+    batch.run();
+    expect_summaries(batch, alone, what + " " + isa);
+    check(batch, isa);
+  }
+}
+
 // 37 cars with their own stops: the lanes run two registers at a time and a lone last one, and
 // fewer of both as the cars finish, one after another.
 TEST(BatchSimulator, EachCarsSummaryIsItsOwnSimulatorsBitForBitOnEveryInstructionSet) {
   for (const double dt : {0.01, 0.02}) {
     std::vector<Scenario> cars = random_trips(20261222 + static_cast<std::uint64_t>(dt * 1000), 37);
     for (Scenario& s : cars) s.dt_s = dt;
-    const std::vector<std::string> alone = summaries_alone(cars);
-    for (const std::string& isa : instruction_sets()) {
-      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-      BatchSimulator batch(cars);
-      batch.run();
-      ASSERT_EQ(batch.lane_cars(), cars.size()) << isa;
-      expect_summaries(batch, alone, isa + " dt " + std::to_string(dt));
+    on_every_instruction_set(cars, "dt " + std::to_string(dt), [&](const BatchSimulator& batch, const std::string& isa) {
+      EXPECT_EQ(batch.lane_cars(), cars.size()) << isa;
       // The lanes did the work: only the first and last steps, phase changes and the like are the
       // cars' own.
       EXPECT_GT(batch.lane_steps(), 20 * batch.scalar_steps()) << isa << " dt " << dt;
-    }
+    });
   }
 }
 
@@ -112,16 +121,11 @@ TEST(BatchSimulator, EveryLibraryCarsRandomTripsInLanesAreTheirOwnSimulators) {
       s.dt_s = dt;
       s.name = car.name + " " + s.name;
     }
-    const std::vector<std::string> alone = summaries_alone(cars);
-    for (const std::string& isa : instruction_sets()) {
-      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-      BatchSimulator batch(cars);
-      batch.run();
-      const std::string why = BatchSimulator::why_not_in_lanes(batch.car(0).scenario(), batch.car(0).scenario());
+    const std::string why = BatchSimulator::why_not_in_lanes(cars.front(), cars.front());
+    on_every_instruction_set(cars, car.name + " dt " + std::to_string(dt), [&](const BatchSimulator& batch, const std::string&) {
       // (A lone car runs alone: it would be slower in the lanes.)
       EXPECT_EQ(batch.lane_cars(), why.empty() && cars.size() > 1 ? cars.size() : 0u) << car.name << ": " << why;
-      expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(dt));
-    }
+    });
     ++vehicles;
   }
   EXPECT_GE(vehicles, 8);
@@ -191,19 +195,15 @@ TEST(BatchSimulator, EveryLibraryCarsRandomDriveCyclesInLanesAreTheirOwnSimulato
     if (e.path().extension() != ".toml" || e.path().stem().string().rfind("base_", 0) == 0) continue;
     const VehicleParams car = load_vehicle_file(e.path().string(), nullptr);
     const std::vector<Scenario> cars = random_cycle_trips(car, rng, per_car);
-    const std::vector<std::string> alone = summaries_alone(cars);
     const std::string why = BatchSimulator::why_not_in_lanes(cars.front(), cars.front());
-    for (const std::string& isa : instruction_sets()) {
-      ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-      BatchSimulator batch(cars);
-      batch.run();
-      // (A lone car runs alone: it would be slower in the lanes.)
-      EXPECT_EQ(batch.lane_cars(), why.empty() && cars.size() > 1 ? cars.size() : 0u) << car.name << ": " << why;
-      expect_summaries(batch, alone, car.name + " " + isa + " dt " + std::to_string(cars.front().dt_s));
-      if (why.empty() && cars.size() > 1) {
-        EXPECT_GT(batch.lane_steps(), 0) << car.name << " " << isa;
-      }
-    }
+    const bool shared = why.empty() && cars.size() > 1;  // (a lone car runs alone)
+    on_every_instruction_set(cars, car.name + " dt " + std::to_string(cars.front().dt_s),
+                             [&](const BatchSimulator& batch, const std::string& isa) {
+                               EXPECT_EQ(batch.lane_cars(), shared ? cars.size() : 0u) << car.name << ": " << why;
+                               if (shared) {
+                                 EXPECT_GT(batch.lane_steps(), 0) << car.name << " " << isa;
+                               }
+                             });
     ++vehicles;
   }
   EXPECT_GE(vehicles, 8);
@@ -218,17 +218,12 @@ TEST(BatchSimulator, OnACycleTheLanesHoldTheCarAtRest) {
     s.initial_soc = 0.5 + 0.05 * k;
     cars.push_back(s);
   }
-  const std::vector<std::string> alone = summaries_alone(cars);
-  for (const std::string& isa : instruction_sets()) {
-    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-    BatchSimulator batch(cars);
-    batch.run();
-    ASSERT_EQ(batch.lane_cars(), cars.size()) << isa;
-    expect_summaries(batch, alone, isa);
+  on_every_instruction_set(cars, "UDDS", [&](const BatchSimulator& batch, const std::string& isa) {
+    EXPECT_EQ(batch.lane_cars(), cars.size()) << isa;
     const Summary s = batch.car(0).summary();
     EXPECT_GT(s.time_hold_s, 0.15 * s.duration_s) << isa;
     EXPECT_LT(static_cast<double>(batch.scalar_steps()), 0.01 * static_cast<double>(batch.lane_steps())) << isa;
-  }
+  });
 }
 
 // "none" (PGACCS_SIMD=none, and the default without AVX2): every car by its own Simulator.
@@ -251,14 +246,10 @@ TEST(BatchSimulator, EveryShippedScenarioAloneOrInLanesGivesItsOwnSummary) {
     if (e.path().extension() == ".toml") cars.push_back(load_scenario_file(e.path().string()).scenario);
   }
   ASSERT_GE(cars.size(), 14u);
-  const std::vector<std::string> alone = summaries_alone(cars);
-  for (const std::string& isa : instruction_sets()) {
-    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-    BatchSimulator batch(cars);
-    batch.run();
-    EXPECT_GE(batch.lane_cars(), 2u);  // the PnG and CC trips of experiment C
-    expect_summaries(batch, alone, isa);
-  }
+  on_every_instruction_set(cars, "shipped", [](const BatchSimulator& batch, const std::string& isa) {
+    // The PnG and CC trips of experiment C; the paper's car, regen first, on the NEDC and UDDS.
+    EXPECT_EQ(batch.lane_cars(), 4u) << isa;
+  });
 }
 
 TEST(BatchSimulator, CarsOfAnotherVehicleRunAloneAndTheReasonIsSaid) {
@@ -286,16 +277,11 @@ TEST(BatchSimulator, CarsAlikeShareLanesGroupByGroup) {
   one_of_a_kind.vehicle.body.road_load.frontal_area_m2 += 0.1;
   cars.push_back(one_of_a_kind);
   std::reverse(cars.begin(), cars.end());
-  const std::vector<std::string> alone = summaries_alone(cars);
-  for (const std::string& isa : instruction_sets()) {
-    ASSERT_TRUE(BatchSimulator::use_instruction_set(isa));
-    BatchSimulator batch(cars);
-    batch.run();
-    expect_summaries(batch, alone, isa);
-    // The four heavier trips, the eight others and the cycles (each its own dt drawn for the batch)
-    // share lanes; the one of a kind runs alone.
+  on_every_instruction_set(cars, "mixed", [&](const BatchSimulator& batch, const std::string& isa) {
+    // The four heavier trips, the eight others and the cycles share lanes, group by group; the one
+    // of a kind runs alone.
     EXPECT_EQ(batch.lane_cars(), cars.size() - 1) << isa;
-  }
+  });
 }
 
 // A car that would be alone in the lanes runs alone (one register's step costs more than one car's),
