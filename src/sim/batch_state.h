@@ -124,7 +124,7 @@ struct BatchLanes {
   }
 };
 
-// What every lane shares, read from the batch's first car (as its Simulator holds it).
+// What every lane shares, read from the group's first car (as its Simulator holds it).
 struct LaneModel {
   const Scenario* scenario = nullptr;
   bool follows_cycle = false;  // every lane follows its own drive cycle (else: every lane cruises)
