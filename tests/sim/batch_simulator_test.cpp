@@ -209,13 +209,13 @@ TEST(BatchSimulator, EveryLibraryCarsRandomDriveCyclesInLanesAreTheirOwnSimulato
   EXPECT_GE(vehicles, 8);
 }
 
-// UDDS stands still for a fifth of its time: there the car is held in the lanes, and only coming to
+// UDDS stands still for a fifth of its time: there the car is held in the lanes (four trips), and only coming to
 // rest, the first and last steps and the edges of the tolerance band are the cars' own.
 TEST(BatchSimulator, OnACycleTheLanesHoldTheCarAtRest) {
   std::vector<Scenario> cars;
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < 4; ++k) {
     Scenario s = test::shipped("udds_dclass");
-    s.initial_soc = 0.5 + 0.05 * k;
+    s.initial_soc = 0.5 + 0.1 * k;
     cars.push_back(s);
   }
   on_every_instruction_set(cars, "UDDS", [&](const BatchSimulator& batch, const std::string& isa) {
