@@ -112,6 +112,14 @@ TEST(Platoon, WithoutTracesTheNumbersAreTheSame) {
   EXPECT_EQ(reported, 3u);
   EXPECT_EQ(platoon_csv(with), platoon_csv(without));
   for (const PlatoonCar& c : without.cars) EXPECT_TRUE(c.run.trace.empty());
+  // (Without a trace the cars step without their rows: the same bits.)
+  ASSERT_EQ(with.cars.size(), without.cars.size());
+  for (std::size_t k = 0; k < with.cars.size(); ++k) {
+    EXPECT_EQ(test::summary_text(with.cars[k].run.summary), test::summary_text(without.cars[k].run.summary)) << k;
+    EXPECT_EQ(with.cars[k].speed_deviation_l2, without.cars[k].speed_deviation_l2) << k;
+    EXPECT_EQ(with.cars[k].speed_deviation_linf, without.cars[k].speed_deviation_linf) << k;
+  }
+  EXPECT_EQ(with.lead_speed_deviation_l2, without.lead_speed_deviation_l2);
 }
 
 // Streamed, each car's kept rows come to the sink in order, the rows its trace would keep, and
