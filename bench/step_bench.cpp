@@ -164,7 +164,8 @@ void time_cars_in_lanes(benchmark::State& state, const std::vector<Scenario>& ca
 }
 
 void BM_PngTripsAlone(benchmark::State& state) { time_cars_alone(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
-// 10: one thread's share of the paper's swarm of 20 on two cores; 64: the most a share holds.
+// 1-4: a lone car and small batches; 10: one thread's share of the paper's swarm of 20 on two cores;
+// 64: the most a share holds.
 BENCHMARK(BM_PngTripsAlone)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(20)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_PngTripsBatch(benchmark::State& state) { time_cars_in_lanes(state, swarm_of_trips(static_cast<std::size_t>(state.range(0)))); }
