@@ -7,7 +7,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -277,15 +276,11 @@ PYBIND11_MODULE(_pgaccs, m) {
           std::vector<std::string> summaries(cars.size());
           {
             py::gil_scoped_release release;
-            const auto workers = static_cast<std::size_t>(worker_count(threads));
-            const std::size_t share = std::clamp<std::size_t>((cars.size() + workers - 1) / workers, 1, kFitnessBatch);
-            const std::size_t shares = (cars.size() + share - 1) / share;
-            parallel_for(shares, threads, [&](std::size_t k) {
-              const std::size_t begin = k * share, end = std::min(cars.size(), begin + share);
-              BatchSimulator batch(std::vector<Scenario>(cars.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                         cars.begin() + static_cast<std::ptrdiff_t>(end)));
+            parallel_for_shares(cars.size(), threads, [&](std::size_t first, std::size_t count) {
+              const auto begin = cars.begin() + static_cast<std::ptrdiff_t>(first);
+              BatchSimulator batch(std::vector<Scenario>(begin, begin + static_cast<std::ptrdiff_t>(count)));
               batch.run();
-              for (std::size_t j = 0; j < batch.size(); ++j) summaries[begin + j] = summary_json(batch.car(j).summary()).dump();
+              for (std::size_t j = 0; j < count; ++j) summaries[first + j] = summary_json(batch.car(j).summary()).dump();
             });
           }
           return summaries;

@@ -380,15 +380,12 @@ SweepOutcome run_sweep(const SweepSpec& s, const SweepOptions& o) {
   if (o.progress) o.progress(done, points.size(), out.resumed);
   // The pending points in shares of at most kFitnessBatch, one share a thread at least: a share's
   // points run together (in SIMD lanes where they can share them) and are kept when it is done.
-  const auto workers = static_cast<std::size_t>(worker_count(o.threads));
-  const std::size_t share = std::clamp<std::size_t>((pending.size() + workers - 1) / workers, 1, kFitnessBatch);
-  const std::size_t shares = (pending.size() + share - 1) / share;
-  parallel_for(shares, o.threads, [&](std::size_t k) {
+  parallel_for_shares(pending.size(), o.threads, [&](std::size_t first, std::size_t count) {
     std::vector<const SweepPoint*> mine;
-    for (std::size_t j = k * share; j < std::min(pending.size(), (k + 1) * share); ++j) mine.push_back(&points[pending[j]]);
+    for (std::size_t j = first; j < first + count; ++j) mine.push_back(&points[pending[j]]);
     std::vector<nlohmann::json> ran = run_sweep_points(s, mine, o.out_dir);
     for (std::size_t j = 0; j < mine.size(); ++j) {
-      const std::size_t i = pending[k * share + j];
+      const std::size_t i = pending[first + j];
       rows[i] = std::move(ran[j]);
       // Kept at once: a killed sweep loses at most the shares running when it died.
       write_sweep_point(s, o.out_dir, rows[i]);

@@ -59,15 +59,19 @@ std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& x
     parallel_for(xs.size(), threads, [&](std::size_t i) { out[i] = f(xs[i]); });
     return out;
   }
-  // One share per thread (each a batch), none above kFitnessBatch points.
-  const auto workers = static_cast<std::size_t>(worker_count(threads));
-  const std::size_t share = std::min(kFitnessBatch, (xs.size() + workers - 1) / workers);
-  const std::size_t shares = (xs.size() + share - 1) / share;
-  parallel_for(shares, threads, [&](std::size_t k) {
-    const std::size_t first = k * share, n = std::min(share, xs.size() - first);
-    f.many()(xs.data() + first, n, out.data() + first);
-  });
+  parallel_for_shares(xs.size(), threads,
+                      [&](std::size_t first, std::size_t n) { f.many()(xs.data() + first, n, out.data() + first); });
   return out;
+}
+
+void parallel_for_shares(std::size_t n, int threads, const std::function<void(std::size_t first, std::size_t count)>& body) {
+  if (n == 0) return;
+  const auto workers = static_cast<std::size_t>(worker_count(threads));
+  const std::size_t share = std::clamp<std::size_t>((n + workers - 1) / workers, 1, kFitnessBatch);
+  parallel_for((n + share - 1) / share, threads, [&](std::size_t k) {
+    const std::size_t first = k * share;
+    body(first, std::min(share, n - first));
+  });
 }
 
 double Random::normal() noexcept {

@@ -56,10 +56,17 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body,
                   const std::function<void(std::size_t done, std::size_t all)>& finished);
 
+/// The most points (trips) that run together as one batch.
+inline constexpr std::size_t kFitnessBatch = 64;
+
+/// Items [0, n) in consecutive shares, one share a thread at least and at most kFitnessBatch items
+/// each: body(first, count) for each share, on `threads` threads (<= 0: all cores). What a share
+/// holds depends on n and the thread count only, never on timing.
+void parallel_for_shares(std::size_t n, int threads, const std::function<void(std::size_t first, std::size_t count)>& body);
+
 /// f at each point, on `threads` threads (<= 0: all cores). Each result lands in its own slot, so
 /// the output is the same for any thread count. A fitness that evaluates many points at once gets
-/// them in one share per thread, at most kFitnessBatch points each.
-inline constexpr std::size_t kFitnessBatch = 64;
+/// them in shares (parallel_for_shares).
 [[nodiscard]] std::vector<double> evaluate_batch(const Fitness& f, const std::vector<Point>& xs,
                                                  int threads);
 
