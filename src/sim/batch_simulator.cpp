@@ -298,28 +298,19 @@ void BatchSimulator::find_cycles() {
 // Each lane's drive cycle at its step: the reference the Simulator's step reads (the speed now, the
 // slope over the step) and the speed at the step's end (its tolerance check), by the cycle's own
 // look-ups, once a step for all the lanes on that cycle. A look-up's value does not depend on its
-// cursor, so a step the car then makes itself reads the same. (A step that does not start at a
-// whole step, which only a car's last can, looks its cycle up alone.)
+// cursor, so a step the car then makes itself reads the same.
 void BatchSimulator::read_cycles() {
   BatchLanes& L = *lanes_;
   const double dt = cars_[L.car[0]].scenario_.dt_s;  // (the lanes share their step)
   for (std::size_t i = 0; i < L.active; ++i) {
-    const double n = L.steps[i];
     CycleAtStep& c = L.cycles[L.cycle[i]];
-    if (L.t_s[i] != n * dt) {
-      Simulator& sim = cars_[L.car[i]];
-      const SpeedSample ref = c.profile->at(L.t_s[i], dt, sim.cycle_cursor_);
-      L.cycle_v_mps[i] = ref.v_mps;
-      L.cycle_accel_mps2[i] = ref.accel_mps2;
-      L.cycle_v_end_mps[i] = c.profile->speed_mps((n + 1.0) * dt, sim.tolerance_cursor_);
-      continue;
-    }
-    if (c.steps != n) {
-      const SpeedSample ref = c.profile->at(n * dt, dt, c.cursor);
+    if (c.t_s != L.t_s[i] || c.steps != L.steps[i]) {
+      c.t_s = L.t_s[i];
+      c.steps = L.steps[i];
+      const SpeedSample ref = c.profile->at(c.t_s, dt, c.cursor);
       c.v_mps = ref.v_mps;
       c.accel_mps2 = ref.accel_mps2;
-      c.v_end_mps = c.profile->speed_mps((n + 1.0) * dt, c.end_cursor);  // t after a whole step
-      c.steps = n;
+      c.v_end_mps = c.profile->speed_mps((c.steps + 1.0) * dt, c.end_cursor);  // t after a whole step
     }
     L.cycle_v_mps[i] = c.v_mps;
     L.cycle_accel_mps2[i] = c.accel_mps2;
@@ -353,9 +344,8 @@ void BatchSimulator::run() {
       alone.push_back(k);
       continue;
     }
-    auto g = std::find_if(groups.begin(), groups.end(), [&](const std::vector<std::size_t>& group) {
-      return why_not_in_lanes(s, cars_[group.front()].scenario()).empty();
-    });
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const std::vector<std::size_t>& group) { return share_lanes(s, cars_[group.front()].scenario()); });
     if (g == groups.end()) {
       groups.push_back({k});
     } else {

@@ -87,12 +87,12 @@ using LaneArray = std::vector<double, xsimd::aligned_allocator<double, 64>>;
   X(rd_hi_ohm) X(rc_lo_ohm) X(rc_hi_ohm) X(max_steps) X(ended)                          \
   X(cycle_v_mps) X(cycle_accel_mps2) X(cycle_v_end_mps) X(cycle_tolerance_mps)
 
-// A drive cycle at a whole step n (t = n dt), by the cycle's own look-ups: its speed, its mean
-// slope over [t, t + dt] and its speed at t + dt's whole step, what a car's step at t reads. The
+// A drive cycle at a step from t after n steps, by the cycle's own look-ups: its speed, its mean
+// slope over [t, t + dt] and its speed after n + 1 whole steps, what a car's step there reads. The
 // lanes step in lockstep, so the lanes on one cycle are at the same step: one look-up serves them.
 struct CycleAtStep {
   const SpeedProfile* profile = nullptr;  // the first lane's (the others' are equal to it)
-  double steps = -1.0;                    // n of the values below (-1: none yet)
+  double t_s = -1.0, steps = -1.0;        // where the values below are (-1: nowhere yet)
   double v_mps = 0.0, accel_mps2 = 0.0, v_end_mps = 0.0;
   std::size_t cursor = 0, end_cursor = 0;
 };
