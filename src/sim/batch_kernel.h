@@ -153,8 +153,11 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   const M png = in(L.pulse_and_glide) != 0.0;
   const M pulsing = in(L.pulsing) != 0.0;
   const T v_ref0 = in(L.v_ref_mps);
+  // (A cycle has no pulse-and-glide: its lanes skip the sawtooth and its books.)
   const PulseGlideAdvanceOf<T> saw =
-      pulse_glide_advance<T>(pulsing, in(L.pulse_accel_mps2), in(L.glide_accel_mps2), in(L.top_mps), in(L.bottom_mps), v_ref0, dt);
+      cycle ? PulseGlideAdvanceOf<T>{v_ref0, M(false)}
+            : pulse_glide_advance<T>(pulsing, in(L.pulse_accel_mps2), in(L.glide_accel_mps2), in(L.top_mps), in(L.bottom_mps),
+                                     v_ref0, dt);
   slow = slow || (png && saw.phase_ends);
   const T ref_v = cycle ? in(L.cycle_v_mps) : lane_select(png, v_ref0, in(L.set_speed_mps));
   const T ref_a = cycle ? in(L.cycle_accel_mps2) : lane_select(png, (saw.v1_mps - v_ref0) / dt, T(0.0));
@@ -275,7 +278,7 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   keep(L.v_mps, fast, v1);
   keep(L.soc, fast, soc1);
   keep(L.integral_m, fast, integral);
-  keep(L.v_ref_mps, fast, lane_select(png, saw.v1_mps, v_ref0));
+  if (!cycle) keep(L.v_ref_mps, fast, lane_select(png, saw.v1_mps, v_ref0));
   if (shifts) {
     keep(L.gear, fast, gear);
     keep(L.overall_ratio, fast, ratio);
@@ -317,10 +320,12 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   keep(L.time_brake_s, fast, lane_select(brake, in(L.time_brake_s) + dt, in(L.time_brake_s)));
   keep(L.time_slide_s, fast, lane_select(slide, in(L.time_slide_s) + dt, in(L.time_slide_s)));
   if (cycle) keep(L.time_hold_s, fast, lane_select(hold, in(L.time_hold_s) + dt, in(L.time_hold_s)));
-  const M gliding = png && !pulsing;
-  keep(L.glide_drive_s, fast, lane_select(gliding && drive, in(L.glide_drive_s) + dt, in(L.glide_drive_s)));
-  keep(L.glide_slide_s, fast, lane_select(gliding && slide, in(L.glide_slide_s) + dt, in(L.glide_slide_s)));
-  keep(L.glide_brake_s, fast, lane_select(gliding && brake, in(L.glide_brake_s) + dt, in(L.glide_brake_s)));
+  if (!cycle) {
+    const M gliding = png && !pulsing;
+    keep(L.glide_drive_s, fast, lane_select(gliding && drive, in(L.glide_drive_s) + dt, in(L.glide_drive_s)));
+    keep(L.glide_slide_s, fast, lane_select(gliding && slide, in(L.glide_slide_s) + dt, in(L.glide_slide_s)));
+    keep(L.glide_brake_s, fast, lane_select(gliding && brake, in(L.glide_brake_s) + dt, in(L.glide_brake_s)));
+  }
   keep(L.hydraulic_saturated_steps, fast,
        lane_select(hydraulic_saturated, in(L.hydraulic_saturated_steps) + 1.0, in(L.hydraulic_saturated_steps)));
   keep(L.torque_limited_steps, fast,
