@@ -114,7 +114,9 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
       s.initial_speed_mps = before.initial_speed_mps;  // in equilibrium: the speed of the car ahead,
       car.initial_gap_m = steady_following_gap_m(s.controller.car_following, s.controller.acc,
                                                  s.controller.set_speed_mps, s.initial_speed_mps);  // at its own gap
-      s.traffic = {recorded_lead(before, std::move(ahead), car.initial_gap_m)};
+      // (Moved in: a brace list would copy the recorded profile, a point per step.)
+      s.traffic.clear();
+      s.traffic.push_back(recorded_lead(before, std::move(ahead), car.initial_gap_m));
       s.stop = {duration_s, std::numeric_limits<double>::infinity()};
     }
     car.initial_speed_mps = s.initial_speed_mps;
@@ -122,7 +124,14 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
     s.on_collision = CollisionResponse::Stop;  // a car that hits stays where it hit, for the one behind
     // Its own disturbance and its speed for the next car, step by step, kept or not.
     DeviationNorms own{s.initial_speed_mps};
-    ahead = SpeedRecord{{0.0}, {s.initial_speed_mps}};
+    Simulator sim(std::move(s));  // (moved: the scenario holds the car ahead's whole profile)
+    // Room for every step's point at once: grown step by step the record is copied over and over
+    // and faults in fresh pages (a third of a string's time).
+    ahead = SpeedRecord{};
+    ahead.t_s.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
+    ahead.v_mps.reserve(ahead.t_s.capacity());
+    ahead.t_s.push_back(0.0);
+    ahead.v_mps.push_back(sim.scenario().initial_speed_mps);
     RunOptions o;
     o.record_trace = options.keep_traces;
     o.trace_every = options.trace_every;
@@ -132,7 +141,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
       ahead.add(r.t_s, r.v_mps);
       if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
     };
-    car.run = simulate(s, o);
+    car.run = sim.run(o);
     if (k == 0) duration_s = car.run.summary.duration_s;
     car.speed_deviation_l2 = own.l2();
     car.speed_deviation_linf = own.worst;
