@@ -260,7 +260,8 @@ BENCHMARK(BM_SameTripsBackToBack)->Unit(benchmark::kMillisecond)->UseRealTime()-
 
 // A string of cars for an hour of traffic at dt = 0.05 s (the traffic issue's scale):
 // scenarios/platoon_hour.toml, a Model 3 with the safe ACC behind a lead that cruises at 90 km/h
-// and dips to 70 km/h every two minutes; no traces kept. Items are vehicle-steps, on one core.
+// and dips to 70 km/h every two minutes; no traces kept. Items are vehicle-steps; the second
+// argument is the threads (on 2, the cars run as a pipeline, each behind the car ahead).
 Scenario hour_of_traffic() { return load_scenario_file(data_root() + "/scenarios/platoon_hour.toml").scenario; }
 
 void BM_PlatoonHour(benchmark::State& state) {
@@ -268,6 +269,7 @@ void BM_PlatoonHour(benchmark::State& state) {
   const std::vector<Scenario> followers(static_cast<std::size_t>(state.range(0)) - 1, s);
   PlatoonOptions o;
   o.keep_traces = false;
+  o.threads = static_cast<int>(state.range(1));
   long long steps = 0;
   for (auto _ : state) {
     const PlatoonResult r = run_platoon(s, followers, o);
@@ -276,7 +278,8 @@ void BM_PlatoonHour(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
   state.counters["cars"] = static_cast<double>(state.range(0));
+  state.counters["threads"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_PlatoonHour)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlatoonHour)->Args({10, 1})->Args({100, 1})->Args({10, 2})->Args({100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

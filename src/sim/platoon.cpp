@@ -2,8 +2,16 @@
 
 #include <fmt/format.h>
 
+#include <oneapi/tbb/info.h>
+
+#include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
 
 #include "pgaccs/ctrl/acc.h"
 #include "pgaccs/io/errors.h"
@@ -89,6 +97,225 @@ void check_platoon(const Scenario& /*first*/, const std::vector<Scenario>& follo
   }
 }
 
+namespace {
+
+// Each car of the string before it runs: its scenario (a follower's without its lead yet) and its row.
+struct CarSetup {
+  Scenario scenario;
+  PlatoonCar car;
+};
+
+std::vector<CarSetup> set_up_cars(const Scenario& first, const std::vector<Scenario>& followers, const OtherVehicle* lead) {
+  std::vector<CarSetup> cars;
+  cars.reserve(followers.size() + 1);
+  for (std::size_t k = 0; k <= followers.size(); ++k) {
+    CarSetup c{k == 0 ? first : followers[k - 1], {}};
+    Scenario& s = c.scenario;
+    if (k == 0) {
+      c.car.name = s.name;
+      c.car.initial_gap_m = lead ? lead->entry_gap_m : kNaN;
+    } else {
+      c.car.name = fmt::format("{} {}", s.name, k + 1);
+      s.initial_speed_mps = cars.back().car.initial_speed_mps;  // in equilibrium: the speed of the car ahead,
+      c.car.initial_gap_m = steady_following_gap_m(s.controller.car_following, s.controller.acc,
+                                                   s.controller.set_speed_mps, s.initial_speed_mps);  // at its own gap
+      s.traffic.clear();
+    }
+    c.car.initial_speed_mps = s.initial_speed_mps;
+    c.car.length_m = s.vehicle.body.length_m;
+    s.on_collision = CollisionResponse::Stop;  // a car that hits stays where it hit, for the one behind
+    cars.push_back(std::move(c));
+  }
+  return cars;
+}
+
+// A follower's stop: as long as the first car ran.
+void stop_at(Scenario& s, double duration_s) { s.stop = {duration_s, std::numeric_limits<double>::infinity()}; }
+
+// What a car's run gives the string: its norms, and its speed for the next car (see run_car).
+struct CarRecorder {
+  DeviationNorms own;
+  SpeedRecord ahead;
+};
+
+RunOptions car_run_options(const PlatoonOptions& options, std::size_t k) {
+  RunOptions o;
+  o.record_trace = options.keep_traces;
+  o.trace_every = options.trace_every;
+  if (options.trace_sink) o.trace_sink = [&options, k](const TraceRow& r) { options.trace_sink(k, r); };
+  return o;
+}
+
+}  // namespace
+
+// The pipeline's hand-over from a car to the one behind it: the car's speed record as it is driven,
+// in chunks (one lock a chunk), and whether it is complete (the car has finished).
+struct PlatoonFeed {
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<double> t_s, v_mps;  // published, not yet taken
+  bool complete = false;
+  double duration_s = 0.0;  // once complete
+
+  // A chunk; with `last`, the record is complete and `duration` the car's.
+  void publish(std::vector<double>& t, std::vector<double>& v, bool last, double duration = 0.0) {
+    {
+      const std::lock_guard<std::mutex> lock(m);
+      t_s.insert(t_s.end(), t.begin(), t.end());
+      v_mps.insert(v_mps.end(), v.begin(), v.end());
+      complete = last;
+      duration_s = duration;
+    }
+    cv.notify_all();
+    t.clear();
+    v.clear();
+  }
+
+  // Takes what is published into `into` (waiting for some if nothing is); true once complete.
+  bool take(SpeedProfile& into) {
+    std::unique_lock<std::mutex> lock(m);
+    cv.wait(lock, [&] { return !t_s.empty() || complete; });
+    for (std::size_t i = 0; i < t_s.size(); ++i) into.append(t_s[i], v_mps[i]);
+    t_s.clear();
+    v_mps.clear();
+    return complete;
+  }
+
+  // The car's duration, once it has finished (the first car's is the followers' stop).
+  double final_duration_s() {
+    std::unique_lock<std::mutex> lock(m);
+    cv.wait(lock, [&] { return complete; });
+    return duration_s;
+  }
+
+  // The follower's lead (the car ahead, entering at the gap) from the record so far: the follower
+  // may look up only to `horizon_s`, so it needs a point beyond that, or the whole record.
+  static SpeedProfile& lead_profile(Simulator& sim) { return sim.scenario_.traffic.front().speed; }
+  static void set_stop(Simulator& sim, double duration_s) {
+    stop_at(sim.scenario_, duration_s);
+    sim.stop_time_s_ = duration_s;
+  }
+};
+
+namespace {
+
+// Whether a follower's look-ups up to `horizon_s` find what they would in the whole record: a point
+// beyond the horizon (each look-up reads the points up to the first after its time), or the end.
+bool covers(const SpeedProfile& p, double horizon_s, bool complete) { return complete || p.end_s() > horizon_s; }
+
+// The string on `workers` threads: car k on thread k mod workers, a chunk of its record at a time
+// handed to car k + 1 (PlatoonFeed), which steps only where its look-ups find the points it would
+// in the whole record (covers). The same arithmetic in the same order as car after car.
+// Until the first car ends, a follower's stop is the first car's stop time (it may end sooner,
+// never later; a follower cannot get there before the record of the car ahead is complete).
+void run_pipeline(std::vector<CarSetup>& setup, std::size_t workers, double first_stop_s, const PlatoonOptions& options,
+                  const OtherVehicle* lead, DeviationNorms& lead_norms, std::vector<CarRecorder>& records) {
+  constexpr std::size_t kChunk = 4096;  // points a hand-over (a lock each)
+  const std::size_t total = setup.size();
+  std::vector<std::unique_ptr<PlatoonFeed>> feeds;
+  for (std::size_t k = 0; k < total; ++k) feeds.push_back(std::make_unique<PlatoonFeed>());
+  std::mutex progress_mutex;
+  std::size_t finished = 0;
+  std::exception_ptr error;
+  auto run_car = [&](std::size_t k) {
+    Scenario s = std::move(setup[k].scenario);
+    PlatoonCar& car = setup[k].car;
+    CarRecorder& rec = records[k];
+    rec.own = DeviationNorms{s.initial_speed_mps};
+    const double look_ahead_s = std::max(s.dt_s, 1e-3);  // a step, or the lead's start (start_traffic)
+    bool lead_complete = false;
+    std::unique_ptr<Simulator> sim;
+    if (k == 0) {
+      sim = std::make_unique<Simulator>(std::move(s));
+    } else {
+      const PlatoonCar& before = setup[k - 1].car;
+      s.traffic.push_back(recorded_lead(before, SpeedRecord{}, car.initial_gap_m));
+      stop_at(s, first_stop_s);
+      SpeedProfile& p = s.traffic.front().speed;
+      p.reserve(static_cast<std::size_t>(planned_steps(s)) + 1);
+      while (!covers(p, look_ahead_s, lead_complete)) lead_complete = feeds[k - 1]->take(p);
+      if (lead_complete) stop_at(s, feeds[0]->final_duration_s());
+      sim = std::make_unique<Simulator>(std::move(s));
+    }
+    RunOptions o = car_run_options(options, k);
+    if (k > 0) {
+      o.before_step = [&](double t_s) {
+        SpeedProfile& p = PlatoonFeed::lead_profile(*sim);
+        while (!covers(p, t_s + look_ahead_s, lead_complete)) {
+          lead_complete = feeds[k - 1]->take(p);
+          if (lead_complete) PlatoonFeed::set_stop(*sim, feeds[0]->final_duration_s());  // (before its last step)
+        }
+      };
+    }
+    std::vector<double> chunk_t{0.0}, chunk_v{sim->scenario().initial_speed_mps};
+    chunk_t.reserve(kChunk);
+    chunk_v.reserve(kChunk);
+    double last_t = 0.0;
+    std::size_t lead_cursor = 0;
+    o.on_step = [&](const TraceRow& r) {
+      rec.own.add(r.t_s, r.v_mps);
+      if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
+      if (r.t_s <= last_t) return;  // (as SpeedRecord::add)
+      last_t = r.t_s;
+      chunk_t.push_back(r.t_s);
+      chunk_v.push_back(r.v_mps);
+      if (chunk_t.size() >= kChunk) feeds[k]->publish(chunk_t, chunk_v, false);
+    };
+    car.run = sim->run(o);
+    feeds[k]->publish(chunk_t, chunk_v, true, car.run.summary.duration_s);
+    if (options.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(++finished, total);
+    }
+  };
+  std::vector<std::thread> threads;
+  std::mutex error_mutex;
+  for (std::size_t w = 0; w < workers; ++w) {
+    threads.emplace_back([&, w] {
+      for (std::size_t k = w; k < total; k += workers) {
+        try {
+          run_car(k);
+        } catch (...) {
+          // (The set-up was validated before; a car that fails still lets the one behind finish.)
+          {
+            const std::lock_guard<std::mutex> lock(error_mutex);
+            if (!error) error = std::current_exception();
+          }
+          std::vector<double> none_t, none_v;
+          feeds[k]->publish(none_t, none_v, true);
+        }
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// Whether the string may run as a pipeline: its followers' stop (the first car's stop time, which
+// it may reach sooner, never later) passes the followers' checks, so that no error arrives
+// elsewhere than car after car.
+bool pipeline_possible(const std::vector<CarSetup>& setup, const PlatoonOptions& options, double& first_stop_s) {
+  if (options.trace_sink || setup.size() < 2) return false;
+  const Scenario& first = setup.front().scenario;
+  double stop_s = first.stop.time_s;
+  if (first.cycle && !std::isfinite(stop_s)) stop_s = first.cycle->duration_s();
+  if (!std::isfinite(stop_s)) return false;
+  try {
+    validate_scenario(first);
+    for (std::size_t k = 1; k < setup.size(); ++k) {
+      Scenario s = setup[k].scenario;  // (no lead yet: cheap to copy)
+      stop_at(s, stop_s);
+      validate_scenario(s);
+    }
+  } catch (const InputError&) {
+    return false;  // car after car tells which car and why
+  }
+  first_stop_s = stop_s;
+  return true;
+}
+
+}  // namespace
+
 PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& followers, const PlatoonOptions& options) {
   check_platoon(first, followers);
   const int lead_index = first_lead(first);
@@ -96,57 +323,54 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
 
   PlatoonResult out;
   out.lead_name = lead ? (lead->name.empty() ? "lead" : lead->name) : "";
-  out.cars.reserve(followers.size() + 1);
-  const std::size_t total = followers.size() + 1;
+  std::vector<CarSetup> setup = set_up_cars(first, followers, lead);
+  const std::size_t total = setup.size();
   DeviationNorms lead_norms{lead ? lead->speed.speed_mps(0.0) : 0.0};
-  std::size_t lead_cursor = 0;
-  SpeedRecord ahead;
-  double duration_s = 0.0;
-  for (std::size_t k = 0; k < total; ++k) {
-    Scenario s = k == 0 ? first : followers[k - 1];
-    PlatoonCar car;
-    if (k == 0) {
-      car.name = s.name;
-      car.initial_gap_m = lead ? lead->entry_gap_m : kNaN;
-    } else {
-      const PlatoonCar& before = out.cars.back();
-      car.name = fmt::format("{} {}", s.name, k + 1);
-      s.initial_speed_mps = before.initial_speed_mps;  // in equilibrium: the speed of the car ahead,
-      car.initial_gap_m = steady_following_gap_m(s.controller.car_following, s.controller.acc,
-                                                 s.controller.set_speed_mps, s.initial_speed_mps);  // at its own gap
-      // (Moved in: a brace list would copy the recorded profile, a point per step.)
-      s.traffic.clear();
-      s.traffic.push_back(recorded_lead(before, std::move(ahead), car.initial_gap_m));
-      s.stop = {duration_s, std::numeric_limits<double>::infinity()};
+  std::vector<CarRecorder> records(total);
+  // (<= 0: all cores, as worker_count counts them for the optimiser and the sweeps)
+  const int threads = options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
+  const auto workers = std::min(total, static_cast<std::size_t>(threads));
+  double first_stop_s = 0.0;
+  if (workers > 1 && pipeline_possible(setup, options, first_stop_s)) {
+    run_pipeline(setup, workers, first_stop_s, options, lead, lead_norms, records);
+  } else {
+    std::size_t lead_cursor = 0;
+    SpeedRecord ahead;
+    double duration_s = 0.0;
+    for (std::size_t k = 0; k < total; ++k) {
+      Scenario& s = setup[k].scenario;
+      if (k > 0) {
+        // (Moved in: a copy would copy the recorded profile, a point per step.)
+        s.traffic.push_back(recorded_lead(setup[k - 1].car, std::move(ahead), setup[k].car.initial_gap_m));
+        stop_at(s, duration_s);
+      }
+      CarRecorder& rec = records[k];
+      rec.own = DeviationNorms{s.initial_speed_mps};
+      Simulator sim(std::move(s));
+      // Room for every step's point at once: grown step by step the record is copied over and over
+      // and faults in fresh pages (a third of a string's time).
+      ahead = SpeedRecord{};
+      ahead.t_s.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
+      ahead.v_mps.reserve(ahead.t_s.capacity());
+      ahead.t_s.push_back(0.0);
+      ahead.v_mps.push_back(sim.scenario().initial_speed_mps);
+      RunOptions o = car_run_options(options, k);
+      o.on_step = [&](const TraceRow& r) {
+        rec.own.add(r.t_s, r.v_mps);
+        ahead.add(r.t_s, r.v_mps);
+        if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
+      };
+      setup[k].car.run = sim.run(o);
+      if (k == 0) duration_s = setup[k].car.run.summary.duration_s;
+      if (options.progress) options.progress(k + 1, total);
     }
-    car.initial_speed_mps = s.initial_speed_mps;
-    car.length_m = s.vehicle.body.length_m;
-    s.on_collision = CollisionResponse::Stop;  // a car that hits stays where it hit, for the one behind
-    // Its own disturbance and its speed for the next car, step by step, kept or not.
-    DeviationNorms own{s.initial_speed_mps};
-    Simulator sim(std::move(s));  // (moved: the scenario holds the car ahead's whole profile)
-    // Room for every step's point at once: grown step by step the record is copied over and over
-    // and faults in fresh pages (a third of a string's time).
-    ahead = SpeedRecord{};
-    ahead.t_s.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
-    ahead.v_mps.reserve(ahead.t_s.capacity());
-    ahead.t_s.push_back(0.0);
-    ahead.v_mps.push_back(sim.scenario().initial_speed_mps);
-    RunOptions o;
-    o.record_trace = options.keep_traces;
-    o.trace_every = options.trace_every;
-    if (options.trace_sink) o.trace_sink = [&options, k](const TraceRow& r) { options.trace_sink(k, r); };
-    o.on_step = [&](const TraceRow& r) {
-      own.add(r.t_s, r.v_mps);
-      ahead.add(r.t_s, r.v_mps);
-      if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
-    };
-    car.run = sim.run(o);
-    if (k == 0) duration_s = car.run.summary.duration_s;
-    car.speed_deviation_l2 = own.l2();
-    car.speed_deviation_linf = own.worst;
+  }
+  out.cars.reserve(total);
+  for (std::size_t k = 0; k < total; ++k) {
+    PlatoonCar& car = setup[k].car;
+    car.speed_deviation_l2 = records[k].own.l2();
+    car.speed_deviation_linf = records[k].own.worst;
     out.cars.push_back(std::move(car));
-    if (options.progress) options.progress(k + 1, total);
   }
 
   // The disturbance each car passes on, against the one it received (the first car's, from a lead).

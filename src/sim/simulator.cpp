@@ -703,6 +703,7 @@ RunResult Simulator::run(const RunOptions& options) {
   const bool rows = keep || options.on_step;
   while (!done()) {
     ++k;
+    if (options.before_step) options.before_step(t_s_);
     if (!rows) {
       advance();
     } else {

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 #include "pgaccs/ctrl/car_following.h"
@@ -81,6 +82,87 @@ TEST(PlatoonPopulation, EveryStringKeepsItsBooksAndItsOrder) {
   }
   RecordProperty("strings", n);
   RecordProperty("all_safe_acc_strings", safe_strings);
+}
+
+// Car k + 1 of a string on threads steps only where its look-ups of the car ahead's record find
+// what they would in the whole record; so every car gets the same bits as car after car. Strings of
+// 2-12 random drivers at a random step (0.01-0.1 s, so the hand-overs fall anywhere; every third
+// car at a step of its own, so its look-ups fall between the points of the car ahead), behind a
+// dipping lead, on a free road, on a drive cycle, stopping at a distance before its stop time (the
+// followers learn their stop when the first car ends), or at a distance only (which runs car after
+// car), on 2, 3 or 5 threads.
+TEST(PlatoonPopulation, OnThreadsEveryCarGetsTheBitsItGetsCarAfterCar) {
+  const Scenario base = test::shipped("platoon_dip");
+  const Scenario cycle = test::shipped("b_nedc_regen");
+  const int n = std::max(6, population(40) / 2);
+  const double steps[] = {0.01, 0.02, 0.05, 0.1};
+  const int threads[] = {2, 3, 5};
+  for (int i = 0; i < n; ++i) {
+    std::mt19937_64 rng(9000 + static_cast<std::uint64_t>(i));
+    const int kind = i % 5;  // 0 a dipping lead, 1 a free road, 2 a drive cycle, 3 a distance before the time, 4 a distance
+    const double v = uniform(rng, 12.0, 30.0), depth = uniform(rng, 1.0, 6.0), dt = steps[std::uniform_int_distribution<int>(0, 3)(rng)];
+    const int cars = std::uniform_int_distribution<int>(2, 12)(rng);
+    std::vector<Scenario> string;
+    std::string drawn = fmt::format("seed {} kind {}: v {:.2f} m/s, dip {:.2f} m/s, dt {} s, {} cars:", 9000 + i, kind, v, depth, dt, cars);
+    for (int k = 0; k < cars; ++k) {
+      Scenario s = base;
+      const int law = std::uniform_int_distribution<int>(0, 2)(rng);
+      s.controller.car_following.model = law == 0 ? CarFollowingModel::Pgaccs : law == 1 ? CarFollowingModel::Idm : CarFollowingModel::LinearAcc;
+      s.controller.acc.time_headway_s = s.controller.car_following.linear_acc.time_headway_s = uniform(rng, 1.0, 2.5);
+      s.controller.set_speed_mps = v + 8.0;
+      s.dt_s = k % 3 == 2 ? steps[std::uniform_int_distribution<int>(0, 3)(rng)] : dt;  // (some on a grid of their own)
+      drawn += fmt::format(" {}@{}s", law, s.dt_s);
+      string.push_back(s);
+    }
+    Scenario first = string.front();
+    first.initial_speed_mps = v;
+    first.stop.time_s = uniform(rng, 40.0, 90.0);
+    first.traffic.front().speed = SpeedProfile({0.0, 10.0, 10.0 + depth, 20.0, 20.0 + depth}, {v, v, v - depth, v - depth, v});
+    first.traffic.front().entry_gap_m =
+        steady_following_gap_m(first.controller.car_following, first.controller.acc, first.controller.set_speed_mps, v);
+    if (kind == 1) first.traffic.clear();
+    if (kind == 2) {
+      first = cycle;
+      first.dt_s = dt;
+    }
+    if (kind == 3) first.stop.distance_m = 0.6 * v * first.stop.time_s;  // reached before the stop time
+    if (kind == 4) first.stop = {std::numeric_limits<double>::infinity(), uniform(rng, 500.0, 1500.0)};
+    const std::vector<Scenario> followers(string.begin() + 1, string.end());
+    PlatoonOptions alone;
+    alone.keep_traces = i % 2 == 0;
+    const PlatoonResult expected = run_platoon(first, followers, alone);
+    PlatoonOptions on = alone;
+    on.threads = threads[i % 3];
+    std::size_t reported = 0;
+    on.progress = [&](std::size_t done, std::size_t all) {
+      EXPECT_EQ(done, reported + 1) << drawn;
+      EXPECT_EQ(all, expected.cars.size()) << drawn;
+      reported = done;
+    };
+    const PlatoonResult got = run_platoon(first, followers, on);
+    EXPECT_EQ(reported, expected.cars.size()) << drawn;
+    ASSERT_EQ(got.cars.size(), expected.cars.size()) << drawn;
+    EXPECT_EQ(platoon_csv(got), platoon_csv(expected)) << drawn;
+    for (std::size_t k = 0; k < got.cars.size(); ++k) {
+      const PlatoonCar& a = got.cars[k];
+      const PlatoonCar& b = expected.cars[k];
+      EXPECT_EQ(test::summary_text(a.run.summary), test::summary_text(b.run.summary)) << drawn << " car " << k + 1;
+      EXPECT_EQ(a.speed_deviation_l2, b.speed_deviation_l2) << drawn << " car " << k + 1;
+      EXPECT_EQ(a.speed_deviation_linf, b.speed_deviation_linf) << drawn << " car " << k + 1;
+      ASSERT_EQ(a.run.trace.size(), b.run.trace.size()) << drawn << " car " << k + 1;
+      for (std::size_t j = 0; j < a.run.trace.size(); ++j) {
+        const TraceRow &x = a.run.trace[j], &y = b.run.trace[j];
+        ASSERT_TRUE(x.t_s == y.t_s && x.x_m == y.x_m && x.v_mps == y.v_mps && x.gap_m == y.gap_m && x.lead_v_mps == y.lead_v_mps &&
+                    x.accel_cmd_mps2 == y.accel_cmd_mps2 && x.battery_power_W == y.battery_power_W)
+            << drawn << " car " << k + 1 << " row " << j;
+      }
+    }
+    EXPECT_EQ(got.lead_speed_deviation_l2, expected.lead_speed_deviation_l2) << drawn;
+    if (kind == 3) {
+      EXPECT_LT(expected.cars.front().run.summary.duration_s, first.stop.time_s - dt) << drawn;  // (cut short)
+    }
+  }
+  RecordProperty("strings", n);
 }
 
 TEST(PlatoonPopulation, TheProductionAccModelsGainIsItsTransferFunction) {

@@ -39,6 +39,17 @@ class SpeedProfile {
   /// Distance from t0 to t1 with t0's cursor (left at t1).
   [[nodiscard]] double distance_m(double t0_s, double t1_s, std::size_t& cursor) const noexcept;
 
+  /// A point after the last (a speed recorded as it is driven: a string's car ahead). Look-ups
+  /// already made are not redone: a reader must not have looked beyond the last point before.
+  void append(double t_s, double v_mps) {
+    t_.push_back(t_s);
+    v_.push_back(v_mps);
+  }
+  void reserve(std::size_t points) {
+    t_.reserve(points);
+    v_.reserve(points);
+  }
+
   [[nodiscard]] double start_s() const noexcept { return t_.empty() ? 0.0 : t_.front(); }
   [[nodiscard]] double end_s() const noexcept { return t_.empty() ? 0.0 : t_.back(); }
   [[nodiscard]] const std::vector<double>& times_s() const noexcept { return t_; }

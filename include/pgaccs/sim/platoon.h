@@ -40,8 +40,15 @@ struct PlatoonOptions {
   /// Called with each car's kept rows (the cars in order, each car's rows as it runs) instead of
   /// keeping them in its RunResult: a string's traces streamed to files in bounded memory.
   std::function<void(std::size_t car, const TraceRow&)> trace_sink;
-  /// Called after each car with the cars done and the string's length; null for none.
+  /// Called after each car with the cars done and the string's length; null for none (on threads:
+  /// one call at a time, from the thread that finished the car).
   std::function<void(std::size_t, std::size_t)> progress;
+  /// Threads (<= 0: all cores). On more than one, the cars run at once in a pipeline, each a little
+  /// behind the car ahead, reading its speed record as it is driven: the same result, bit for bit,
+  /// as car after car (each step reads only points the car ahead has driven past). A string with a
+  /// trace sink (whose rows come car after car), or whose first car stops at a distance (the
+  /// followers' stop time is known only when it ends), runs car after car.
+  int threads = 1;
 };
 
 struct PlatoonResult {

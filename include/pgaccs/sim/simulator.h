@@ -26,6 +26,9 @@ struct RunOptions {
   /// Called with each row the trace keeps (every trace_every-th and the last), instead of keeping
   /// it in RunResult::trace: a trace streamed to a file in bounded memory (TraceCsvFile).
   std::function<void(const TraceRow&)> trace_sink;
+  /// Called before each step with the time it starts (a string's car waits there for the record
+  /// of the car ahead); null for none.
+  std::function<void(double t_s)> before_step;
 
   /// No trace, no progress: the summary only (fitness evaluations, sweeps).
   [[nodiscard]] static RunOptions summary_only() {
@@ -72,6 +75,7 @@ class Simulator {
 
  private:
   friend class BatchSimulator;  // moves a car's state in and out of its lane
+  friend struct PlatoonFeed;    // feeds a string's car the record of the car ahead as it is driven
   // What the controllers ask for in a step.
   struct Command {
     ActiveMode mode = ActiveMode::ConstantSpeed;
