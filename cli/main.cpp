@@ -421,7 +421,7 @@ int timestep(std::vector<std::string> files, const TimestepStudyOptions& options
   return 0;
 }
 
-int platoon(const std::string& path, int copies, const std::vector<std::string>& follower_files, const Common& c,
+int platoon(const std::string& path, int copies, const std::vector<std::string>& follower_files, int threads, const Common& c,
             const TraceOptions& t, const std::string& cmdline) {
   InputRecord record;
   const LoadedScenario first = load_scenario_file(path);
@@ -434,6 +434,7 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   PlatoonOptions po;
   po.keep_traces = false;
   po.trace_every = t.trace_every;
+  po.threads = threads;  // (with traces, whose files are written car after car, the cars run in turn)
   // Each car's trace goes to its file as the car runs, closed when the next car starts and all
   // committed at the end: a long string's traces do not have to fit in memory.
   std::vector<std::unique_ptr<TraceCsvFile>> traces;
@@ -702,7 +703,7 @@ int main(int argc, char** argv) {
   Common pl_c;
   TraceOptions pl_t;
   std::string platoon_path;
-  int platoon_copies = 5;
+  int platoon_copies = 5, platoon_threads = 0;
   std::vector<std::string> platoon_followers;
   auto* plc = app.add_subcommand("platoon", "a string of controlled cars behind a scenario's lead: per-car energy, gaps and string stability");
   plc->add_option("scenario", platoon_path, "scenario file: the first car and the lead it follows")->required();
@@ -710,6 +711,9 @@ int main(int argc, char** argv) {
       ->check(integer_in(0, 1000))
       ->capture_default_str();
   plc->add_option("--follower", platoon_followers, "a follower's scenario file: its vehicle and controller (repeatable, in order)");
+  plc->add_option("--threads", platoon_threads, "threads with --no-trace: the cars run at once, each behind the car ahead (0: all cores)")
+      ->check(integer_in(0, 4096))
+      ->capture_default_str();
   add_trace_options(plc, pl_t);
   add_common(plc, pl_c, "out/platoon");
 
@@ -804,7 +808,7 @@ int main(int argc, char** argv) {
       if (!platoon_followers.empty() && plc->count("--followers") > 0) {
         throw InputError("platoon: give --followers N (copies of the first car) or --follower FILE, not both");
       }
-      return platoon(platoon_path, platoon_copies, platoon_followers, pl_c, pl_t, cmdline);
+      return platoon(platoon_path, platoon_copies, platoon_followers, platoon_threads, pl_c, pl_t, cmdline);
     }
     if (*base) return baselines(base_config, base_c, base_seeds, cmdline);
     if (*repro) {

@@ -99,44 +99,46 @@ void check_platoon(const Scenario& /*first*/, const std::vector<Scenario>& follo
 
 namespace {
 
-// Each car of the string before it runs: its scenario (a follower's without its lead yet) and its row.
-struct CarSetup {
-  Scenario scenario;
-  PlatoonCar car;
-};
-
-std::vector<CarSetup> set_up_cars(const Scenario& first, const std::vector<Scenario>& followers, const OtherVehicle* lead) {
-  std::vector<CarSetup> cars;
-  cars.reserve(followers.size() + 1);
-  for (std::size_t k = 0; k <= followers.size(); ++k) {
-    CarSetup c{k == 0 ? first : followers[k - 1], {}};
-    Scenario& s = c.scenario;
-    if (k == 0) {
-      c.car.name = s.name;
-      c.car.initial_gap_m = lead ? lead->entry_gap_m : kNaN;
-    } else {
-      c.car.name = fmt::format("{} {}", s.name, k + 1);
-      s.initial_speed_mps = cars.back().car.initial_speed_mps;  // in equilibrium: the speed of the car ahead,
-      c.car.initial_gap_m = steady_following_gap_m(s.controller.car_following, s.controller.acc,
-                                                   s.controller.set_speed_mps, s.initial_speed_mps);  // at its own gap
-      s.traffic.clear();
+// The string's cars: each one's row before it runs, and its scenario (a follower's without its lead
+// yet), built when the car starts rather than all held at once (a thousand cars' loss maps).
+class StringCars {
+ public:
+  StringCars(const Scenario& first, const std::vector<Scenario>& followers, const OtherVehicle* lead)
+      : first_(first), followers_(followers) {
+    rows.resize(followers.size() + 1);
+    rows[0].name = first.name;
+    rows[0].initial_gap_m = lead ? lead->entry_gap_m : kNaN;
+    rows[0].initial_speed_mps = first.initial_speed_mps;
+    rows[0].length_m = first.vehicle.body.length_m;
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+      const Scenario& s = followers[k - 1];
+      PlatoonCar& car = rows[k];
+      car.name = fmt::format("{} {}", s.name, k + 1);
+      car.initial_speed_mps = rows[k - 1].initial_speed_mps;  // in equilibrium: the speed of the car ahead,
+      car.initial_gap_m = steady_following_gap_m(s.controller.car_following, s.controller.acc, s.controller.set_speed_mps,
+                                                 car.initial_speed_mps);  // at its own gap
+      car.length_m = s.vehicle.body.length_m;
     }
-    c.car.initial_speed_mps = s.initial_speed_mps;
-    c.car.length_m = s.vehicle.body.length_m;
-    s.on_collision = CollisionResponse::Stop;  // a car that hits stays where it hit, for the one behind
-    cars.push_back(std::move(c));
   }
-  return cars;
-}
+  [[nodiscard]] std::size_t size() const noexcept { return rows.size(); }
+  [[nodiscard]] Scenario scenario(std::size_t k) const {
+    Scenario s = k == 0 ? first_ : followers_[k - 1];
+    if (k > 0) {
+      s.initial_speed_mps = rows[k].initial_speed_mps;
+      s.traffic.clear();  // (its lead is the car ahead)
+    }
+    s.on_collision = CollisionResponse::Stop;  // a car that hits stays where it hit, for the one behind
+    return s;
+  }
+  std::vector<PlatoonCar> rows;
+
+ private:
+  const Scenario& first_;
+  const std::vector<Scenario>& followers_;
+};
 
 // A follower's stop: as long as the first car ran.
 void stop_at(Scenario& s, double duration_s) { s.stop = {duration_s, std::numeric_limits<double>::infinity()}; }
-
-// What a car's run gives the string: its norms, and its speed for the next car (see run_car).
-struct CarRecorder {
-  DeviationNorms own;
-  SpeedRecord ahead;
-};
 
 RunOptions car_run_options(const PlatoonOptions& options, std::size_t k) {
   RunOptions o;
@@ -156,6 +158,14 @@ struct PlatoonFeed {
   std::vector<double> t_s, v_mps;  // published, not yet taken
   bool complete = false;
   double duration_s = 0.0;  // once complete
+
+  // Room for a whole record (a car behind that starts late takes it all at once): grown chunk by
+  // chunk it is copied over and over and faults in fresh pages.
+  void reserve(std::size_t points) {
+    const std::lock_guard<std::mutex> lock(m);
+    t_s.reserve(points);
+    v_mps.reserve(points);
+  }
 
   // A chunk; with `last`, the record is complete and `duration` the car's.
   void publish(std::vector<double>& t, std::vector<double>& v, bool last, double duration = 0.0) {
@@ -178,6 +188,12 @@ struct PlatoonFeed {
     for (std::size_t i = 0; i < t_s.size(); ++i) into.append(t_s[i], v_mps[i]);
     t_s.clear();
     v_mps.clear();
+    if (complete) {
+      // Freed once taken whole: a thousand feeds kept at a record's size would be 820 MB for 1,000
+      // cars on two threads.
+      t_s = std::vector<double>();  // (a move: `= {}` would keep the capacity)
+      v_mps = std::vector<double>();
+    }
     return complete;
   }
 
@@ -208,27 +224,27 @@ bool covers(const SpeedProfile& p, double horizon_s, bool complete) { return com
 // in the whole record (covers). The same arithmetic in the same order as car after car.
 // Until the first car ends, a follower's stop is the first car's stop time (it may end sooner,
 // never later; a follower cannot get there before the record of the car ahead is complete).
-void run_pipeline(std::vector<CarSetup>& setup, std::size_t workers, double first_stop_s, const PlatoonOptions& options,
-                  const OtherVehicle* lead, DeviationNorms& lead_norms, std::vector<CarRecorder>& records) {
+void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, const PlatoonOptions& options,
+                  const OtherVehicle* lead, DeviationNorms& lead_norms, std::vector<DeviationNorms>& norms) {
   constexpr std::size_t kChunk = 4096;  // points a hand-over (a lock each)
-  const std::size_t total = setup.size();
+  const std::size_t total = cars.size();
   std::vector<std::unique_ptr<PlatoonFeed>> feeds;
   for (std::size_t k = 0; k < total; ++k) feeds.push_back(std::make_unique<PlatoonFeed>());
   std::mutex progress_mutex;
   std::size_t finished = 0;
   std::exception_ptr error;
   auto run_car = [&](std::size_t k) {
-    Scenario s = std::move(setup[k].scenario);
-    PlatoonCar& car = setup[k].car;
-    CarRecorder& rec = records[k];
-    rec.own = DeviationNorms{s.initial_speed_mps};
+    Scenario s = cars.scenario(k);
+    PlatoonCar& car = cars.rows[k];
+    // (Kept on the car's own thread until it ends: the neighbouring cars' norms share a cache line.)
+    DeviationNorms own{s.initial_speed_mps};
     const double look_ahead_s = std::max(s.dt_s, 1e-3);  // a step, or the lead's start (start_traffic)
     bool lead_complete = false;
     std::unique_ptr<Simulator> sim;
     if (k == 0) {
       sim = std::make_unique<Simulator>(std::move(s));
     } else {
-      const PlatoonCar& before = setup[k - 1].car;
+      const PlatoonCar& before = cars.rows[k - 1];
       s.traffic.push_back(recorded_lead(before, SpeedRecord{}, car.initial_gap_m));
       stop_at(s, first_stop_s);
       SpeedProfile& p = s.traffic.front().speed;
@@ -248,12 +264,13 @@ void run_pipeline(std::vector<CarSetup>& setup, std::size_t workers, double firs
       };
     }
     std::vector<double> chunk_t{0.0}, chunk_v{sim->scenario().initial_speed_mps};
+    feeds[k]->reserve(static_cast<std::size_t>(sim->expected_steps()) + 1);
     chunk_t.reserve(kChunk);
     chunk_v.reserve(kChunk);
     double last_t = 0.0;
     std::size_t lead_cursor = 0;
     o.on_step = [&](const TraceRow& r) {
-      rec.own.add(r.t_s, r.v_mps);
+      own.add(r.t_s, r.v_mps);
       if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
       if (r.t_s <= last_t) return;  // (as SpeedRecord::add)
       last_t = r.t_s;
@@ -262,6 +279,7 @@ void run_pipeline(std::vector<CarSetup>& setup, std::size_t workers, double firs
       if (chunk_t.size() >= kChunk) feeds[k]->publish(chunk_t, chunk_v, false);
     };
     car.run = sim->run(o);
+    norms[k] = own;
     feeds[k]->publish(chunk_t, chunk_v, true, car.run.summary.duration_s);
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -294,16 +312,16 @@ void run_pipeline(std::vector<CarSetup>& setup, std::size_t workers, double firs
 // Whether the string may run as a pipeline: its followers' stop (the first car's stop time, which
 // it may reach sooner, never later) passes the followers' checks, so that no error arrives
 // elsewhere than car after car.
-bool pipeline_possible(const std::vector<CarSetup>& setup, const PlatoonOptions& options, double& first_stop_s) {
-  if (options.trace_sink || setup.size() < 2) return false;
-  const Scenario& first = setup.front().scenario;
+bool pipeline_possible(const StringCars& cars, const PlatoonOptions& options, double& first_stop_s) {
+  if (options.trace_sink || cars.size() < 2) return false;
+  const Scenario first = cars.scenario(0);
   double stop_s = first.stop.time_s;
   if (first.cycle && !std::isfinite(stop_s)) stop_s = first.cycle->duration_s();
   if (!std::isfinite(stop_s)) return false;
   try {
     validate_scenario(first);
-    for (std::size_t k = 1; k < setup.size(); ++k) {
-      Scenario s = setup[k].scenario;  // (no lead yet: cheap to copy)
+    for (std::size_t k = 1; k < cars.size(); ++k) {
+      Scenario s = cars.scenario(k);  // (no lead yet: one at a time)
       stop_at(s, stop_s);
       validate_scenario(s);
     }
@@ -323,29 +341,29 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
 
   PlatoonResult out;
   out.lead_name = lead ? (lead->name.empty() ? "lead" : lead->name) : "";
-  std::vector<CarSetup> setup = set_up_cars(first, followers, lead);
-  const std::size_t total = setup.size();
+  StringCars cars(first, followers, lead);
+  const std::size_t total = cars.size();
   DeviationNorms lead_norms{lead ? lead->speed.speed_mps(0.0) : 0.0};
-  std::vector<CarRecorder> records(total);
+  std::vector<DeviationNorms> norms(total);  // each car's own disturbance
   // (<= 0: all cores, as worker_count counts them for the optimiser and the sweeps)
   const int threads = options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
   const auto workers = std::min(total, static_cast<std::size_t>(threads));
   double first_stop_s = 0.0;
-  if (workers > 1 && pipeline_possible(setup, options, first_stop_s)) {
-    run_pipeline(setup, workers, first_stop_s, options, lead, lead_norms, records);
+  if (workers > 1 && pipeline_possible(cars, options, first_stop_s)) {
+    run_pipeline(cars, workers, first_stop_s, options, lead, lead_norms, norms);
   } else {
     std::size_t lead_cursor = 0;
     SpeedRecord ahead;
     double duration_s = 0.0;
     for (std::size_t k = 0; k < total; ++k) {
-      Scenario& s = setup[k].scenario;
+      Scenario s = cars.scenario(k);
       if (k > 0) {
         // (Moved in: a copy would copy the recorded profile, a point per step.)
-        s.traffic.push_back(recorded_lead(setup[k - 1].car, std::move(ahead), setup[k].car.initial_gap_m));
+        s.traffic.push_back(recorded_lead(cars.rows[k - 1], std::move(ahead), cars.rows[k].initial_gap_m));
         stop_at(s, duration_s);
       }
-      CarRecorder& rec = records[k];
-      rec.own = DeviationNorms{s.initial_speed_mps};
+      DeviationNorms& own = norms[k];
+      own = DeviationNorms{s.initial_speed_mps};
       Simulator sim(std::move(s));
       // Room for every step's point at once: grown step by step the record is copied over and over
       // and faults in fresh pages (a third of a string's time).
@@ -356,20 +374,20 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
       ahead.v_mps.push_back(sim.scenario().initial_speed_mps);
       RunOptions o = car_run_options(options, k);
       o.on_step = [&](const TraceRow& r) {
-        rec.own.add(r.t_s, r.v_mps);
+        own.add(r.t_s, r.v_mps);
         ahead.add(r.t_s, r.v_mps);
         if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
       };
-      setup[k].car.run = sim.run(o);
-      if (k == 0) duration_s = setup[k].car.run.summary.duration_s;
+      cars.rows[k].run = sim.run(o);
+      if (k == 0) duration_s = cars.rows[k].run.summary.duration_s;
       if (options.progress) options.progress(k + 1, total);
     }
   }
   out.cars.reserve(total);
   for (std::size_t k = 0; k < total; ++k) {
-    PlatoonCar& car = setup[k].car;
-    car.speed_deviation_l2 = records[k].own.l2();
-    car.speed_deviation_linf = records[k].own.worst;
+    PlatoonCar& car = cars.rows[k];
+    car.speed_deviation_l2 = norms[k].l2();
+    car.speed_deviation_linf = norms[k].worst;
     out.cars.push_back(std::move(car));
   }
 
