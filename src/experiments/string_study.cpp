@@ -25,6 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 PlatoonResult run_string(const Scenario& first, const std::vector<Scenario>& followers) {
   PlatoonOptions o;
   o.keep_traces = false;
+  o.threads = 0;  // (a string whose first car stops at a distance runs car after car)
   return run_platoon(first, followers, o);
 }
 
