@@ -204,8 +204,7 @@ struct PlatoonFeed {
     return duration_s;
   }
 
-  // The follower's lead (the car ahead, entering at the gap) from the record so far: the follower
-  // may look up only to `horizon_s`, so it needs a point beyond that, or the whole record.
+  // A follower's lead, the car ahead as recorded so far, which the feed extends; and its stop.
   static SpeedProfile& lead_profile(Simulator& sim) { return sim.scenario_.traffic.front().speed; }
   static void set_stop(Simulator& sim, double duration_s) {
     stop_at(sim.scenario_, duration_s);

@@ -155,6 +155,16 @@ TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {
   EXPECT_TRUE(std::filesystem::exists(dir / "platoon.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "platoon.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "car_1_trace.csv"));
+  // On threads (the default without traces: all cores) the same table as car after car.
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--out", (dir / "one").string(), "--no-trace",
+                                "--threads", "1"}),
+            0);
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--out", (dir / "three").string(), "--no-trace",
+                                "--threads", "3"}),
+            0);
+  EXPECT_EQ(test::slurp((dir / "one" / "platoon.csv").string()), test::slurp((dir / "three" / "platoon.csv").string()));
+  EXPECT_EQ(test::slurp((dir / "one" / "platoon.csv").string()), test::slurp((dir / "platoon.csv").string()));
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--threads", "-1", "--out", (dir / "bad").string()}), 2);
   EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--follower", scenario, "--out",
                                 (dir / "both").string()}),
             2);
