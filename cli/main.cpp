@@ -434,18 +434,19 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   PlatoonOptions po;
   po.keep_traces = false;
   po.trace_every = t.trace_every;
-  po.threads = threads;  // (with traces, whose files are written car after car, the cars run in turn)
-  // Each car's trace goes to its file as the car runs, closed when the next car starts and all
-  // committed at the end: a long string's traces do not have to fit in memory.
-  std::vector<std::unique_ptr<TraceCsvFile>> traces;
-  auto trace_file = [&](std::size_t k) {
-    while (traces.size() <= k) {
-      if (!traces.empty()) traces.back()->close();
-      traces.push_back(std::make_unique<TraceCsvFile>(out_file(c.out_dir, fmt::format("car_{}_trace.csv", traces.size() + 1))));
-    }
-    return traces[k].get();
+  po.threads = threads;
+  // Each car's trace goes to its file as the car runs, closed when the car is done and all
+  // committed at the end: a long string's traces do not have to fit in memory. On threads each car
+  // writes its own file from its own thread (a slot each, made before the run: nothing shared).
+  std::vector<std::unique_ptr<TraceCsvFile>> traces(followers.size() + 1);
+  auto trace_file = [&](std::size_t k) -> TraceCsvFile& {
+    if (!traces[k]) traces[k] = std::make_unique<TraceCsvFile>(out_file(c.out_dir, fmt::format("car_{}_trace.csv", k + 1)));
+    return *traces[k];
   };
-  if (!t.no_trace) po.trace_sink = [&](std::size_t k, const TraceRow& row) { trace_file(k)->add(row); };
+  if (!t.no_trace) {
+    po.trace_sink = [&](std::size_t k, const TraceRow& row) { trace_file(k).add(row); };
+    po.car_done = [&](std::size_t k) { trace_file(k).close(); };  // (a car that kept no row still gets its header)
+  }
   Progress progress(c.quiet || followers.size() < 50);
   po.progress = counter(progress, "platoon", "cars");
   const PlatoonResult r = run_platoon(first.scenario, followers, po);
@@ -469,7 +470,6 @@ int platoon(const std::string& path, int copies, const std::vector<std::string>&
   j["provenance"] = provenance_json(record.files(), cmdline);
   const std::string text = j.dump(2) + "\n";
   if (!t.no_trace) {
-    if (!r.cars.empty()) (void)trace_file(r.cars.size() - 1);  // a car that kept no row still gets its header
     for (const auto& f : traces) f->commit();
   }
   write_file_atomically(out_file(c.out_dir, "platoon.csv"), platoon_csv(r));
@@ -711,7 +711,7 @@ int main(int argc, char** argv) {
       ->check(integer_in(0, 1000))
       ->capture_default_str();
   plc->add_option("--follower", platoon_followers, "a follower's scenario file: its vehicle and controller (repeatable, in order)");
-  plc->add_option("--threads", platoon_threads, "threads with --no-trace: the cars run at once, each behind the car ahead (0: all cores)")
+  plc->add_option("--threads", platoon_threads, "threads: the cars run at once, each behind the car ahead (0: all cores)")
       ->check(integer_in(0, 4096))
       ->capture_default_str();
   add_trace_options(plc, pl_t);

@@ -280,6 +280,7 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
     car.run = sim->run(o);
     norms[k] = own;
     feeds[k]->publish(chunk_t, chunk_v, true, car.run.summary.duration_s);
+    if (options.car_done) options.car_done(k);
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       options.progress(++finished, total);
@@ -311,8 +312,8 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
 // Whether the string may run as a pipeline: its followers' stop (the first car's stop time, which
 // it may reach sooner, never later) passes the followers' checks, so that no error arrives
 // elsewhere than car after car.
-bool pipeline_possible(const StringCars& cars, const PlatoonOptions& options, double& first_stop_s) {
-  if (options.trace_sink || cars.size() < 2) return false;
+bool pipeline_possible(const StringCars& cars, double& first_stop_s) {
+  if (cars.size() < 2) return false;
   const Scenario first = cars.scenario(0);
   double stop_s = first.stop.time_s;
   if (first.cycle && !std::isfinite(stop_s)) stop_s = first.cycle->duration_s();
@@ -348,7 +349,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
   const int threads = options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
   const auto workers = std::min(total, static_cast<std::size_t>(threads));
   double first_stop_s = 0.0;
-  if (workers > 1 && pipeline_possible(cars, options, first_stop_s)) {
+  if (workers > 1 && pipeline_possible(cars, first_stop_s)) {
     run_pipeline(cars, workers, first_stop_s, options, lead, lead_norms, norms);
   } else {
     std::size_t lead_cursor = 0;
@@ -379,6 +380,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
       };
       cars.rows[k].run = sim.run(o);
       if (k == 0) duration_s = cars.rows[k].run.summary.duration_s;
+      if (options.car_done) options.car_done(k);
       if (options.progress) options.progress(k + 1, total);
     }
   }

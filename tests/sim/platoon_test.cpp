@@ -147,6 +147,32 @@ TEST(Platoon, TracesStreamedCarByCarAreTheTracesKept) {
   }
 }
 
+// On threads each car streams its own rows from its own thread, and says when they are all in.
+TEST(Platoon, TracesStreamedOnThreadsAreEachCarsTraceKept) {
+  const Scenario s = test::shipped("platoon_dip");
+  PlatoonOptions kept;
+  kept.trace_every = 3;
+  const std::vector<Scenario> followers(4, s);
+  const PlatoonResult with = run_platoon(s, followers, kept);
+  PlatoonOptions o;
+  o.keep_traces = false;
+  o.trace_every = 3;
+  o.threads = 2;
+  std::vector<std::vector<TraceRow>> streamed(followers.size() + 1);  // a slot a car: nothing shared
+  std::vector<int> done(followers.size() + 1, 0);
+  o.trace_sink = [&](std::size_t car, const TraceRow& row) {
+    EXPECT_EQ(done[car], 0) << "a row after its car was done";
+    streamed[car].push_back(row);
+  };
+  o.car_done = [&](std::size_t car) { ++done[car]; };
+  const PlatoonResult without = run_platoon(s, followers, o);
+  EXPECT_EQ(platoon_csv(with), platoon_csv(without));
+  for (std::size_t k = 0; k < streamed.size(); ++k) {
+    EXPECT_EQ(done[k], 1) << "car " << k + 1;
+    EXPECT_EQ(trace_csv(streamed[k]), trace_csv(with.cars[k].run.trace)) << "car " << k + 1;
+  }
+}
+
 TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {
   const auto dir = std::filesystem::temp_directory_path() / "pgaccs_platoon_test";
   std::filesystem::remove_all(dir);
@@ -164,6 +190,13 @@ TEST(Platoon, CommandWritesItsTablesAndRefusesBothKindsOfFollowers) {
             0);
   EXPECT_EQ(test::slurp((dir / "one" / "platoon.csv").string()), test::slurp((dir / "three" / "platoon.csv").string()));
   EXPECT_EQ(test::slurp((dir / "one" / "platoon.csv").string()), test::slurp((dir / "platoon.csv").string()));
+  // With traces too: each car's file the same.
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--out", (dir / "traced1").string(), "--threads", "1"}), 0);
+  EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--out", (dir / "traced2").string(), "--threads", "2"}), 0);
+  for (const char* f : {"platoon.csv", "car_1_trace.csv", "car_2_trace.csv", "car_3_trace.csv"}) {
+    EXPECT_EQ(test::slurp((dir / "traced1" / f).string()), test::slurp((dir / "traced2" / f).string())) << f;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "traced2" / "car_4_trace.csv"));
   EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--threads", "-1", "--out", (dir / "bad").string()}), 2);
   EXPECT_EQ(test::run_cli_argv({"platoon", scenario, "--followers", "2", "--follower", scenario, "--out",
                                 (dir / "both").string()}),

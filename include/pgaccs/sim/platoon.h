@@ -37,17 +37,21 @@ struct PlatoonOptions {
   /// a string holds two speed profiles at a time whatever its length.
   bool keep_traces = true;
   int trace_every = 1;
-  /// Called with each car's kept rows (the cars in order, each car's rows as it runs) instead of
-  /// keeping them in its RunResult: a string's traces streamed to files in bounded memory.
+  /// Called with each car's kept rows (each car's rows as it runs) instead of keeping them in its
+  /// RunResult: a string's traces streamed to files in bounded memory. Car after car the cars come
+  /// in order; on threads each car's rows come from its own thread, several cars at once.
   std::function<void(std::size_t car, const TraceRow&)> trace_sink;
+  /// Called after each car's run with its place in the string (from its own thread on threads):
+  /// its rows are all in (a sink may close its file). Null for none.
+  std::function<void(std::size_t car)> car_done;
   /// Called after each car with the cars done and the string's length; null for none (on threads:
   /// one call at a time, from the thread that finished the car).
   std::function<void(std::size_t, std::size_t)> progress;
   /// Threads (<= 0: all cores). On more than one, the cars run at once in a pipeline, each a little
   /// behind the car ahead, reading its speed record as it is driven: the same result, bit for bit,
-  /// as car after car (each step reads only points the car ahead has driven past). A string with a
-  /// trace sink (whose rows come car after car), or whose first car stops at a distance (the
-  /// followers' stop time is known only when it ends), runs car after car.
+  /// as car after car (each step reads only points the car ahead has driven past). A string whose
+  /// first car stops at a distance (the followers' stop time is known only when it ends) runs car
+  /// after car.
   int threads = 1;
 };
 
