@@ -2,9 +2,9 @@
 /// @file
 /// A string of controlled cars: the first follows its scenario's traffic, each next one follows the
 /// car ahead of it. Car-following couples one way only (a car reacts to the one ahead, never to the
-/// one behind), so the string is simulated car after car: each car's recorded speed, one point per
-/// step, becomes the speed profile of the lead the next car sees, entering at the follower's
-/// starting gap. The profile is integrated exactly (trapezoids between the points), as the body
+/// one behind), so the string is simulated car after car (or, on threads, all at once, each car a
+/// little behind the one ahead): each car's recorded speed, one point per step, becomes the speed
+/// profile of the lead the next car sees, entering at the follower's starting gap. The profile is integrated exactly (trapezoids between the points), as the body
 /// step integrates the car itself, so the follower's lead is where the car ahead was. Every car is
 /// the single-car Simulator, its radar, controller and safety layers unchanged.
 
