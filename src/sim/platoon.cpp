@@ -38,11 +38,10 @@ double ratio(double num, double den) { return den > 0.0 ? num / den : kNaN; }
 
 // A car's speed, one point per step from t = 0: the profile of the lead the next car sees.
 struct SpeedRecord {
-  std::vector<double> t_s, v_mps;
+  SpeedProfile points;
   void add(double t, double v) {
-    if (t <= t_s.back()) return;  // a shortened last step of zero length adds no point
-    t_s.push_back(t);
-    v_mps.push_back(v);
+    if (t <= points.end_s()) return;  // a shortened last step of zero length adds no point
+    points.append(t, v);
   }
 };
 
@@ -52,7 +51,7 @@ OtherVehicle recorded_lead(const PlatoonCar& car, SpeedRecord&& ahead, double ga
   lead.name = car.name;
   lead.length_m = car.length_m;
   lead.entry_gap_m = gap_m;
-  lead.speed = SpeedProfile(std::move(ahead.t_s), std::move(ahead.v_mps));
+  lead.speed = std::move(ahead.points);
   return lead;
 }
 
@@ -354,6 +353,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
   } else {
     std::size_t lead_cursor = 0;
     SpeedRecord ahead;
+    SpeedProfile spare;  // a record done with, whose room the next one takes
     double duration_s = 0.0;
     for (std::size_t k = 0; k < total; ++k) {
       Scenario s = cars.scenario(k);
@@ -366,12 +366,12 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
       own = DeviationNorms{s.initial_speed_mps};
       Simulator sim(std::move(s));
       // Room for every step's point at once: grown step by step the record is copied over and over
-      // and faults in fresh pages (a third of a string's time).
-      ahead = SpeedRecord{};
-      ahead.t_s.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
-      ahead.v_mps.reserve(ahead.t_s.capacity());
-      ahead.t_s.push_back(0.0);
-      ahead.v_mps.push_back(sim.scenario().initial_speed_mps);
+      // and faults in fresh pages (a third of a string's time). The record of two cars ahead, done
+      // with, lends its room (its pages already in).
+      ahead.points = std::move(spare);
+      ahead.points.clear();
+      ahead.points.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
+      ahead.points.append(0.0, sim.scenario().initial_speed_mps);
       RunOptions o = car_run_options(options, k);
       o.on_step = [&](const TraceRow& r) {
         own.add(r.t_s, r.v_mps);
@@ -379,6 +379,7 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
         if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
       };
       cars.rows[k].run = sim.run(o);
+      if (k > 0) spare = std::move(PlatoonFeed::lead_profile(sim));
       if (k == 0) duration_s = cars.rows[k].run.summary.duration_s;
       if (options.car_done) options.car_done(k);
       if (options.progress) options.progress(k + 1, total);

@@ -49,6 +49,11 @@ class SpeedProfile {
     t_.reserve(points);
     v_.reserve(points);
   }
+  /// No points, its room kept (a record reused for the next car: no fresh pages to fault in).
+  void clear() noexcept {
+    t_.clear();
+    v_.clear();
+  }
 
   [[nodiscard]] double start_s() const noexcept { return t_.empty() ? 0.0 : t_.front(); }
   [[nodiscard]] double end_s() const noexcept { return t_.empty() ? 0.0 : t_.back(); }
