@@ -1,7 +1,6 @@
 #include "pgaccs/opt/search_space.h"
 
 #include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -16,8 +15,6 @@ namespace pgaccs {
 void Box::clamp(Point& x) const noexcept {
   for (std::size_t d = 0; d < x.size(); ++d) x[d] = std::clamp(x[d], lower[d], upper[d]);
 }
-
-int worker_count(int threads) noexcept { return threads > 0 ? threads : std::max(1, tbb::info::default_concurrency()); }
 
 void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
   const int workers = worker_count(threads);

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <oneapi/tbb/info.h>
-
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
@@ -15,6 +13,7 @@
 
 #include "pgaccs/ctrl/acc.h"
 #include "pgaccs/io/errors.h"
+#include "pgaccs/threads.h"
 
 namespace pgaccs {
 namespace {
@@ -36,14 +35,53 @@ struct DeviationNorms {
 
 double ratio(double num, double den) { return den > 0.0 ? num / den : kNaN; }
 
-// A car's speed, one point per step from t = 0: the profile of the lead the next car sees.
+// A car's speed, one point per step from t = 0: the profile of the lead the next car sees (on
+// threads, the points not yet handed over).
 struct SpeedRecord {
   SpeedProfile points;
-  void add(double t, double v) {
-    if (t <= points.end_s()) return;  // a shortened last step of zero length adds no point
+  double last_t_s = 0.0;
+  void start(double v0_mps) {
+    points.append(0.0, v0_mps);
+    last_t_s = 0.0;
+  }
+  // True when the step added a point.
+  bool add(double t, double v) {
+    if (t <= last_t_s) return false;  // a shortened last step of zero length adds no point
     points.append(t, v);
+    last_t_s = t;
+    return true;
   }
 };
+
+// What a car's run books step by step: its own disturbance, the scripted lead's (the first car's
+// only), and its speed for the car behind.
+struct CarRecorder {
+  DeviationNorms own;
+  SpeedRecord record;
+  DeviationNorms* lead_norms = nullptr;
+  const SpeedProfile* lead_speed = nullptr;
+  std::size_t lead_cursor = 0;
+  // True when the step added a point to the record.
+  bool add(const TraceRow& r) {
+    own.add(r.t_s, r.v_mps);
+    if (lead_norms) lead_norms->add(r.t_s, lead_speed->speed_mps(r.t_s, lead_cursor));
+    return record.add(r.t_s, r.v_mps);
+  }
+};
+
+CarRecorder recorder_for(std::size_t k, double v0_mps, const OtherVehicle* lead, DeviationNorms& lead_norms) {
+  CarRecorder rec;
+  rec.own = DeviationNorms{v0_mps};
+  if (k == 0 && lead) {
+    rec.lead_norms = &lead_norms;
+    rec.lead_speed = &lead->speed;
+  }
+  return rec;
+}
+
+void append_points(SpeedProfile& to, const SpeedProfile& from) {
+  for (std::size_t i = 0; i < from.times_s().size(); ++i) to.append(from.times_s()[i], from.speeds_mps()[i]);
+}
 
 // The car ahead as a lead vehicle: its recorded speed, entering at the follower's gap.
 OtherVehicle recorded_lead(const PlatoonCar& car, SpeedRecord&& ahead, double gap_m) {
@@ -154,7 +192,7 @@ RunOptions car_run_options(const PlatoonOptions& options, std::size_t k) {
 struct PlatoonFeed {
   std::mutex m;
   std::condition_variable cv;
-  std::vector<double> t_s, v_mps;  // published, not yet taken
+  SpeedProfile pending;  // published, not yet taken
   bool complete = false;
   double duration_s = 0.0;  // once complete
 
@@ -162,37 +200,30 @@ struct PlatoonFeed {
   // chunk it is copied over and over and faults in fresh pages.
   void reserve(std::size_t points) {
     const std::lock_guard<std::mutex> lock(m);
-    t_s.reserve(points);
-    v_mps.reserve(points);
+    pending.reserve(points);
   }
 
-  // A chunk; with `last`, the record is complete and `duration` the car's.
-  void publish(std::vector<double>& t, std::vector<double>& v, bool last, double duration = 0.0) {
+  // A chunk (emptied); with `last`, the record is complete and `duration` the car's.
+  void publish(SpeedProfile& chunk, bool last, double duration = 0.0) {
     {
       const std::lock_guard<std::mutex> lock(m);
-      t_s.insert(t_s.end(), t.begin(), t.end());
-      v_mps.insert(v_mps.end(), v.begin(), v.end());
+      append_points(pending, chunk);
       complete = last;
       duration_s = duration;
     }
     cv.notify_all();
-    t.clear();
-    v.clear();
+    chunk.clear();
   }
 
   // Takes what is published into `into` (waiting for some if nothing is); true once complete.
   bool take(SpeedProfile& into) {
     std::unique_lock<std::mutex> lock(m);
-    cv.wait(lock, [&] { return !t_s.empty() || complete; });
-    for (std::size_t i = 0; i < t_s.size(); ++i) into.append(t_s[i], v_mps[i]);
-    t_s.clear();
-    v_mps.clear();
-    if (complete) {
-      // Freed once taken whole: a thousand feeds kept at a record's size would be 820 MB for 1,000
-      // cars on two threads.
-      t_s = std::vector<double>();  // (a move: `= {}` would keep the capacity)
-      v_mps = std::vector<double>();
-    }
+    cv.wait(lock, [&] { return !pending.empty() || complete; });
+    append_points(into, pending);
+    pending.clear();
+    // Freed once taken whole: a thousand feeds kept at a record's size would be 820 MB for 1,000
+    // cars on two threads.
+    if (complete) pending = SpeedProfile();
     return complete;
   }
 
@@ -235,7 +266,7 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
     Scenario s = cars.scenario(k);
     PlatoonCar& car = cars.rows[k];
     // (Kept on the car's own thread until it ends: the neighbouring cars' norms share a cache line.)
-    DeviationNorms own{s.initial_speed_mps};
+    CarRecorder rec = recorder_for(k, s.initial_speed_mps, lead, lead_norms);
     const double look_ahead_s = std::max(s.dt_s, 1e-3);  // a step, or the lead's start (start_traffic)
     bool lead_complete = false;
     std::unique_ptr<Simulator> sim;
@@ -261,24 +292,15 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
         }
       };
     }
-    std::vector<double> chunk_t{0.0}, chunk_v{sim->scenario().initial_speed_mps};
     feeds[k]->reserve(static_cast<std::size_t>(sim->expected_steps()) + 1);
-    chunk_t.reserve(kChunk);
-    chunk_v.reserve(kChunk);
-    double last_t = 0.0;
-    std::size_t lead_cursor = 0;
+    rec.record.points.reserve(kChunk);
+    rec.record.start(sim->scenario().initial_speed_mps);
     o.on_step = [&](const TraceRow& r) {
-      own.add(r.t_s, r.v_mps);
-      if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
-      if (r.t_s <= last_t) return;  // (as SpeedRecord::add)
-      last_t = r.t_s;
-      chunk_t.push_back(r.t_s);
-      chunk_v.push_back(r.v_mps);
-      if (chunk_t.size() >= kChunk) feeds[k]->publish(chunk_t, chunk_v, false);
+      if (rec.add(r) && rec.record.points.times_s().size() >= kChunk) feeds[k]->publish(rec.record.points, false);
     };
     car.run = sim->run(o);
-    norms[k] = own;
-    feeds[k]->publish(chunk_t, chunk_v, true, car.run.summary.duration_s);
+    norms[k] = rec.own;
+    feeds[k]->publish(rec.record.points, true, car.run.summary.duration_s);
     if (options.car_done) options.car_done(k);
     if (options.progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -298,8 +320,8 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
             const std::lock_guard<std::mutex> lock(error_mutex);
             if (!error) error = std::current_exception();
           }
-          std::vector<double> none_t, none_v;
-          feeds[k]->publish(none_t, none_v, true);
+          SpeedProfile none;
+          feeds[k]->publish(none, true);
         }
       }
     });
@@ -344,14 +366,11 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
   const std::size_t total = cars.size();
   DeviationNorms lead_norms{lead ? lead->speed.speed_mps(0.0) : 0.0};
   std::vector<DeviationNorms> norms(total);  // each car's own disturbance
-  // (<= 0: all cores, as worker_count counts them for the optimiser and the sweeps)
-  const int threads = options.threads > 0 ? options.threads : std::max(1, tbb::info::default_concurrency());
-  const auto workers = std::min(total, static_cast<std::size_t>(threads));
+  const auto workers = std::min(total, static_cast<std::size_t>(worker_count(options.threads)));
   double first_stop_s = 0.0;
   if (workers > 1 && pipeline_possible(cars, first_stop_s)) {
     run_pipeline(cars, workers, first_stop_s, options, lead, lead_norms, norms);
   } else {
-    std::size_t lead_cursor = 0;
     SpeedRecord ahead;
     SpeedProfile spare;  // a record done with, whose room the next one takes
     double duration_s = 0.0;
@@ -362,23 +381,20 @@ PlatoonResult run_platoon(const Scenario& first, const std::vector<Scenario>& fo
         s.traffic.push_back(recorded_lead(cars.rows[k - 1], std::move(ahead), cars.rows[k].initial_gap_m));
         stop_at(s, duration_s);
       }
-      DeviationNorms& own = norms[k];
-      own = DeviationNorms{s.initial_speed_mps};
+      CarRecorder rec = recorder_for(k, s.initial_speed_mps, lead, lead_norms);
       Simulator sim(std::move(s));
       // Room for every step's point at once: grown step by step the record is copied over and over
       // and faults in fresh pages (a third of a string's time). The record of two cars ahead, done
       // with, lends its room (its pages already in).
-      ahead.points = std::move(spare);
-      ahead.points.clear();
-      ahead.points.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
-      ahead.points.append(0.0, sim.scenario().initial_speed_mps);
+      rec.record.points = std::move(spare);
+      rec.record.points.clear();
+      rec.record.points.reserve(static_cast<std::size_t>(sim.expected_steps()) + 1);
+      rec.record.start(sim.scenario().initial_speed_mps);
       RunOptions o = car_run_options(options, k);
-      o.on_step = [&](const TraceRow& r) {
-        own.add(r.t_s, r.v_mps);
-        ahead.add(r.t_s, r.v_mps);
-        if (k == 0 && lead) lead_norms.add(r.t_s, lead->speed.speed_mps(r.t_s, lead_cursor));
-      };
+      o.on_step = [&](const TraceRow& r) { rec.add(r); };
       cars.rows[k].run = sim.run(o);
+      norms[k] = rec.own;
+      ahead = std::move(rec.record);
       if (k > 0) spare = std::move(PlatoonFeed::lead_profile(sim));
       if (k == 0) duration_s = cars.rows[k].run.summary.duration_s;
       if (options.car_done) options.car_done(k);

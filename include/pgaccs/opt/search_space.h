@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "pgaccs/threads.h"
+
 namespace pgaccs {
 
 using Point = std::vector<double>;
@@ -43,9 +45,6 @@ class Fitness {
   One one_;
   Many many_;
 };
-
-/// The threads a `threads` setting means: itself if > 0, else all cores.
-[[nodiscard]] int worker_count(int threads) noexcept;
 
 /// Runs body(0) .. body(n - 1) on `threads` threads (<= 0: all cores), each index once. The first
 /// exception thrown by a body is rethrown after all threads finish.
