@@ -102,4 +102,24 @@ double SpeedProfile::distance_m(double t0_s, double t1_s) const noexcept {
   return total;
 }
 
+SpeedProfile::Odometer::Odometer(const SpeedProfile& profile, double t0_s) noexcept
+    : profile_(&profile),
+      t0_s_(t0_s),
+      t_s_(t0_s),
+      v_mps_(profile.empty() ? 0.0 : profile.speed_mps(t0_s)),
+      k_(static_cast<std::size_t>(std::upper_bound(profile.t_.begin(), profile.t_.end(), t0_s) - profile.t_.begin())) {}
+
+double SpeedProfile::Odometer::distance_m(double t1_s) noexcept {
+  // distance_m(t0, t1), with the loop over the points resumed where the last reading left it.
+  const SpeedProfile& p = *profile_;
+  if (p.t_.empty() || t1_s <= t0_s_) return 0.0;
+  for (; k_ < p.t_.size() && p.t_[k_] < t1_s; ++k_) {
+    whole_m_ += 0.5 * (v_mps_ + p.v_[k_]) * (p.t_[k_] - t_s_);
+    t_s_ = p.t_[k_];
+    v_mps_ = p.v_[k_];
+  }
+  // (The look-up from a cursor gives speed_mps(t1)'s value: at a point itself both give its speed.)
+  return whole_m_ + 0.5 * (v_mps_ + p.speed_mps(t1_s, speed_cursor_)) * (t1_s - t_s_);
+}
+
 }  // namespace pgaccs

@@ -39,6 +39,25 @@ class SpeedProfile {
   /// Distance from t0 to t1 with t0's cursor (left at t1).
   [[nodiscard]] double distance_m(double t0_s, double t1_s, std::size_t& cursor) const noexcept;
 
+  /// Distance covered since a fixed start time, read at times that only grow: each reading is
+  /// distance_m(t0, t1) to the bit (the same sums in the same order), at O(1) a reading where
+  /// distance_m(t0, t1) walks every point from t0 again. For a kinematic check that steps many
+  /// small steps out from one moment (the maneuver suite's threat classification).
+  class Odometer {
+   public:
+    Odometer(const SpeedProfile& profile, double t0_s) noexcept;
+    /// distance_m(t0, t1_s); t1_s must not be less than the previous reading's.
+    [[nodiscard]] double distance_m(double t1_s) noexcept;
+
+   private:
+    const SpeedProfile* profile_;
+    double t0_s_;
+    double whole_m_ = 0.0;  // the trapezoids between the points passed so far
+    double t_s_, v_mps_;    // the last point passed (t0 and its speed at first)
+    std::size_t k_;         // the next point
+    std::size_t speed_cursor_ = 0;  // for the speed at each reading (the same value as speed_mps(t))
+  };
+
   /// A point after the last (a speed recorded as it is driven: a string's car ahead). Look-ups
   /// already made are not redone: a reader must not have looked beyond the last point before.
   void append(double t_s, double v_mps) {
