@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
+#include "pgaccs/experiments/braking_search.h"
 #include "pgaccs/io/output.h"
 #include "pgaccs/opt/search_space.h"
 #include "pgaccs/units.h"
@@ -16,41 +18,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Does braking at `decel` (reached at `jerk`, and never beyond `limit(v)`) from (ego_x, ego_v)
-// at t0 keep the ego behind vehicle `o` (rear at lead_x at t0, moving as scripted, in lane until
-// its exit)? For the first `delay_s` (the sensor's latency) the ego keeps its speed: it cannot
-// answer what it has not yet been told.
-template <typename Limit>
-bool avoids_contact(double decel, double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o,
-                    double lead_x, Limit limit, double delay_s = 0.0) {
-  constexpr double dt = 0.002;
-  double x = ego_x, v = ego_v, t = t0, a = 0.0;
-  while (v > 0.0 && t < t0 + 120.0) {
-    a = t < t0 + delay_s ? 0.0 : std::min({decel, limit(v), a + jerk * dt});
-    const double v1 = std::max(0.0, v - a * dt);
-    x += 0.5 * (v + v1) * dt;
-    v = v1;
-    t += dt;
-    if (t >= o.exit_time_s) return true;  // it has left the lane
-    if (x >= lead_x + o.speed.distance_m(t0, t)) return false;
-  }
-  return true;
-}
-
-double least_decel(double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o, double lead_x,
-                   double delay_s) {
-  constexpr double kMax = 30.0;
-  const auto unlimited = [](double) { return kInf; };
-  if (avoids_contact(0.0, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s)) return 0.0;
-  if (!avoids_contact(kMax, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s)) return kInf;
-  double lo = 0.0, hi = kMax;
-  for (int k = 0; k < 40; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (avoids_contact(mid, jerk, t0, ego_x, ego_v, o, lead_x, unlimited, delay_s) ? hi : lo) = mid;
-  }
-  return hi;
-}
 
 VariantOutcome outcome_of(const Summary& s, double end_speed_mps, double end_gap_m) {
   VariantOutcome o;
@@ -110,17 +77,85 @@ void judge(ManeuverResult& r) {
   r.verdict = r.pass ? "pass" : fmt::format("{}", fmt::join(misses, "; "));
 }
 
-}  // namespace
+// The threats a bare-ACC run meets, and the worst of them (KinematicThreat): each vehicle is
+// considered when it becomes the one the sensor sees, or brakes harder than when last considered.
+class ThreatWatch {
+ public:
+  explicit ThreatWatch(const Scenario& s)
+      : s_(s), was_nearest_(s.traffic.size(), false), accel_at_threat_(s.traffic.size(), 0.0) {}
 
-VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb, CarJerk* jerk) {
+  /// Before each step of the bare ACC's run.
+  void observe(const Simulator& sim) {
+    const ControllerParams& ctl = s_.controller;
+    const double t = sim.time_s();
+    const RadarTarget seen_now = detect_lead(ctl.radar, t, sim.body_state().x_m, sim.body_state().v_mps, s_.traffic,
+                                             sim.traffic_states());
+    for (std::size_t i = 0; i < s_.traffic.size(); ++i) {
+      const OtherVehicleState& o = sim.traffic_states()[i];
+      const bool nearest = seen_now.detected && seen_now.index == static_cast<int>(i);
+      const double a = o.in_lane ? o.accel_mps2 : 0.0;
+      // A new threat from here: the vehicle becomes the one the sensor sees (first seen, revealed
+      // by a cut-out or by the car in front of it leaving), or the one seen brakes harder than
+      // when it was last considered.
+      if (nearest && (!was_nearest_[i] || a < std::min(accel_at_threat_[i], 0.0) - 0.3)) {
+        accel_at_threat_[i] = a;
+        consider(sim, i, t);
+      }
+      if (!nearest || a > accel_at_threat_[i]) accel_at_threat_[i] = std::min(a, 0.0);
+      was_nearest_[i] = nearest;
+    }
+  }
+  [[nodiscard]] const KinematicThreat& worst() const noexcept { return worst_; }
+
+ private:
+  void consider(const Simulator& sim, std::size_t i, double t) {
+    const Scenario& s = s_;
+    const ControllerParams& ctl = s.controller;
+    const VehicleBodyState& ego = sim.body_state();
+    const OtherVehicleState& o = sim.traffic_states()[i];
+    const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
+    const double jerk = ctl.acc_authority.iso15622 ? lim.jerk_max_mps3 : 1e3;
+    // What the tyres can give on this road bounds any authority (mu g).
+    const double grip = s.road.tyre.friction_coefficient * s.vehicle.body.gravity_mps2;
+    const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
+    // A controller acts on what its sensor has told it: from the first control step after the event
+    // (one step), plus the measurement's age.
+    const double delay = ctl.radar.latency_s + s.dt_s;
+    // The lead's path on the search's grid: up to 60,000 points, its room kept by each thread from
+    // one scenario to the next (a population runs thousands).
+    thread_local std::vector<LeadPath::Point> room;
+    LeadPath path(s.traffic[i], t, o.x_m, room);
+    const double need = least_avoiding_decel_mps2(jerk, ego.x_m, ego.v_mps, path, delay);
+    // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
+    // grip) applied from the threat's start plus the sensor's latency avoids contact.
+    const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, path, [&](double v) {
+      return std::min(grip, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
+                                                       : -ctl.pi.decel_max_mps2);
+    }, delay);
+    // The worst threat: beyond before inside, then the one furthest beyond (or least inside).
+    const double margin = need - authority;
+    const bool worse = !worst_.any || (worst_.inside_authority && !inside) ||
+                       (worst_.inside_authority == inside && margin > worst_.needed_decel_mps2 - worst_.authority_decel_mps2);
+    if (worse) worst_ = {true, s.traffic[i].name, t, ego.v_mps, o.x_m - ego.x_m, need, authority, inside};
+  }
+
+  const Scenario& s_;
+  std::vector<bool> was_nearest_;
+  std::vector<double> accel_at_threat_;  // the vehicle's acceleration when last considered
+  KinematicThreat worst_;
+};
+
+// One run with the given layers; `threat`, if given (the bare ACC only), watches it.
+VariantOutcome run_with(const Scenario& s, bool warning, bool driver, bool aeb, CarJerk* jerk, ThreatWatch* threat) {
   Simulator sim(with_safety_layers(s, warning, driver, aeb));
   CarJerk j;
   TraceRow prev;
   bool first = true;
   const ControllerParams& ctl = s.controller;
   while (!sim.done()) {
+    if (threat) threat->observe(sim);
     const TraceRow& r = sim.step();
-    if (sim.summary().collision) continue;  // a contact ends the comfort question (not the run)
+    if (sim.collided()) continue;  // a contact ends the comfort question (not the run)
     j.max_mps3 = std::max(j.max_mps3, std::abs(r.jerk_mps3));
     if (!first && ctl.acc_authority.iso15622 && !s.traffic.empty()) {
       const bool standstill = r.v_mps == 0.0 || prev.v_mps == 0.0 || r.action == Action::Hold || prev.action == Action::Hold;
@@ -147,6 +182,19 @@ VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool ae
   return outcome_of(sim.summary(), sim.body_state().v_mps, gap);
 }
 
+}  // namespace
+
+VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb, CarJerk* jerk) {
+  return run_with(s, warning, driver, aeb, jerk, nullptr);
+}
+
+VariantOutcome run_bare_classified(const Scenario& s, KinematicThreat& threat, CarJerk* jerk) {
+  ThreatWatch watch(s);
+  const VariantOutcome out = run_with(s, false, false, false, jerk, &watch);
+  threat = watch.worst();
+  return out;
+}
+
 Scenario with_safety_layers(const Scenario& s, bool warning, bool driver, bool aeb) {
   Scenario out = s;
   out.controller.supervisor.warning_enabled = warning;
@@ -156,58 +204,13 @@ Scenario with_safety_layers(const Scenario& s, bool warning, bool driver, bool a
 }
 
 KinematicThreat classify_threat(const Scenario& s) {
-  KinematicThreat worst;
-  const Scenario bare = with_safety_layers(s, false, false, false);
-  Simulator sim(bare);
-  const ControllerParams& ctl = s.controller;
-  const std::size_t n = s.traffic.size();
-  std::vector<bool> was_nearest(n, false);
-  std::vector<double> accel_at_threat(n, 0.0);  // the vehicle's acceleration when last considered
-  auto consider = [&](std::size_t i, double t) {
-    const VehicleBodyState& ego = sim.body_state();
-    const OtherVehicleState& o = sim.traffic_states()[i];
-    const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
-    const double jerk = ctl.acc_authority.iso15622 ? lim.jerk_max_mps3 : 1e3;
-    // What the tyres can give on this road bounds any authority (mu g).
-    const double grip = s.road.tyre.friction_coefficient * s.vehicle.body.gravity_mps2;
-    const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
-    // A controller acts on what its sensor has told it: from the first control step after the event
-    // (one step), plus the measurement's age.
-    const double delay = ctl.radar.latency_s + s.dt_s;
-    const double need = least_decel(jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m, delay);
-    // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
-    // grip) applied from the threat's start plus the sensor's latency avoids contact.
-    const bool inside = avoids_contact(kInf, jerk, t, ego.x_m, ego.v_mps, s.traffic[i], o.x_m, [&](double v) {
-      return std::min(grip, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
-                                                       : -ctl.pi.decel_max_mps2);
-    }, delay);
-    // The worst threat: beyond before inside, then the one furthest beyond (or least inside).
-    const double margin = need - authority;
-    const bool worse = !worst.any || (worst.inside_authority && !inside) ||
-                       (worst.inside_authority == inside && margin > worst.needed_decel_mps2 - worst.authority_decel_mps2);
-    if (worse) worst = {true, s.traffic[i].name, t, ego.v_mps, o.x_m - ego.x_m, need, authority, inside};
-  };
+  ThreatWatch watch(s);
+  Simulator sim(with_safety_layers(s, false, false, false));
   while (!sim.done()) {
-    const double t = sim.time_s();
-    const RadarTarget seen_now = detect_lead(ctl.radar, t, sim.body_state().x_m, sim.body_state().v_mps, s.traffic,
-                                             sim.traffic_states());
-    for (std::size_t i = 0; i < n; ++i) {
-      const OtherVehicleState& o = sim.traffic_states()[i];
-      const bool nearest = seen_now.detected && seen_now.index == static_cast<int>(i);
-      const double a = o.in_lane ? o.accel_mps2 : 0.0;
-      // A new threat from here: the vehicle becomes the one the sensor sees (first seen, revealed
-      // by a cut-out or by the car in front of it leaving), or the one seen brakes harder than
-      // when it was last considered.
-      if (nearest && (!was_nearest[i] || a < std::min(accel_at_threat[i], 0.0) - 0.3)) {
-        accel_at_threat[i] = a;
-        consider(i, t);
-      }
-      if (!nearest || a > accel_at_threat[i]) accel_at_threat[i] = std::min(a, 0.0);
-      was_nearest[i] = nearest;
-    }
+    watch.observe(sim);
     (void)sim.step();
   }
-  return worst;
+  return watch.worst();
 }
 
 std::vector<std::string> maneuver_files(const std::string& dir) {
@@ -229,8 +232,7 @@ std::vector<ManeuverResult> run_maneuvers(const std::vector<std::string>& files,
   parallel_for(results.size(), 0, [&](std::size_t i) {
     ManeuverResult& r = results[i];
     const Scenario& s = r.file.scenario;
-    r.threat = classify_threat(s);
-    r.acc = run_variant(s, false, false, false);
+    r.acc = run_bare_classified(s, r.threat);
     r.warning = run_variant(s, true, false, false);
     r.driver = run_variant(s, true, true, false);
     r.aeb = run_variant(s, false, false, true);

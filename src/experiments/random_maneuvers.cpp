@@ -232,8 +232,7 @@ std::vector<RandomManeuverResult> run_random_maneuvers(const RandomManeuverOptio
       ++done;
       return;
     }
-    r.threat = classify_threat(s);
-    r.acc = run_variant(s, false, false, false, &r.car_jerk);
+    r.acc = run_bare_classified(s, r.threat, &r.car_jerk);
     const bool inside = r.threat.inside();
     std::vector<std::string> misses;
     if (inside && r.acc.contact) {

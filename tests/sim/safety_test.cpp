@@ -7,9 +7,13 @@
 
 #include <fmt/format.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include "pgaccs/experiments/maneuvers.h"
+#include "pgaccs/experiments/random_maneuvers.h"
 #include "test_util.h"
 
 using namespace pgaccs;
@@ -154,6 +158,37 @@ TEST(SafeAcc, TheWholeManeuverSuitePasses) {
     CarJerk j;
     (void)run_variant(load_maneuver_file(f).scenario, false, false, false, &j);
     EXPECT_LE(j.excess_mps3, 1e-6) << f;
+  }
+}
+
+// The suite and the random population classify a scenario on the bare ACC's own run: the same
+// threat and the same outcome (bit for bit) as classifying it and running it apart.
+TEST(SafeAcc, OneBareRunGivesTheThreatAndTheOutcomeOfTwo) {
+  std::vector<Scenario> scenarios;
+  for (const std::string& f : maneuver_files(repo_path("scenarios/maneuvers"))) scenarios.push_back(load_maneuver_file(f).scenario);
+  for (std::uint64_t i = 0; i < 27; ++i) {
+    scenarios.push_back(load_scenario_text(random_maneuver_toml(3, i), "r.toml", repo_path("scenarios")).scenario);
+  }
+  const auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  for (const Scenario& s : scenarios) {
+    const KinematicThreat alone = classify_threat(s);
+    CarJerk jerk_alone, jerk_one;
+    const VariantOutcome apart = run_variant(s, false, false, false, &jerk_alone);
+    KinematicThreat threat;
+    const VariantOutcome one = run_bare_classified(s, threat, &jerk_one);
+    EXPECT_EQ(threat.any, alone.any) << s.name;
+    EXPECT_EQ(threat.vehicle, alone.vehicle) << s.name;
+    EXPECT_EQ(threat.inside_authority, alone.inside_authority) << s.name;
+    for (const auto& [a, b] : {std::pair{threat.start_time_s, alone.start_time_s}, {threat.ego_speed_mps, alone.ego_speed_mps},
+                               {threat.gap_m, alone.gap_m}, {threat.needed_decel_mps2, alone.needed_decel_mps2},
+                               {threat.authority_decel_mps2, alone.authority_decel_mps2}, {one.impact_speed_mps, apart.impact_speed_mps},
+                               {one.min_gap_m, apart.min_gap_m}, {one.min_ttc_s, apart.min_ttc_s}, {one.rest_gap_m, apart.rest_gap_m},
+                               {one.warning_lead_time_s, apart.warning_lead_time_s}, {one.peak_decel_mps2, apart.peak_decel_mps2},
+                               {jerk_one.max_mps3, jerk_alone.max_mps3}, {jerk_one.excess_mps3, jerk_alone.excess_mps3}}) {
+      EXPECT_TRUE(same(a, b)) << s.name << ": " << a << " against " << b;
+    }
+    EXPECT_EQ(one.contact, apart.contact) << s.name;
+    EXPECT_EQ(one.warned, apart.warned) << s.name;
   }
 }
 

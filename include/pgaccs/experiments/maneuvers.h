@@ -68,6 +68,10 @@ struct CarJerk {
 [[nodiscard]] VariantOutcome run_variant(const Scenario& s, bool warning, bool driver, bool aeb,
                                          CarJerk* jerk = nullptr);
 
+/// run_variant(s, false, false, false, jerk) and classify_threat(s) from one run of the bare ACC
+/// (the classification replays that same run): the same outcome and the same threat.
+[[nodiscard]] VariantOutcome run_bare_classified(const Scenario& s, KinematicThreat& threat, CarJerk* jerk = nullptr);
+
 struct ManeuverResult {
   ManeuverFile file;
   std::string name;

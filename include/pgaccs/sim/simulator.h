@@ -64,6 +64,8 @@ class Simulator {
 
   [[nodiscard]] const Scenario& scenario() const noexcept { return scenario_; }
   [[nodiscard]] Summary summary() const noexcept;
+  /// Whether the ego has touched the car ahead (summary().collision, without building the summary).
+  [[nodiscard]] bool collided() const noexcept { return totals_.collision; }
   [[nodiscard]] double time_s() const noexcept { return t_s_; }
   [[nodiscard]] const PulseGlideState& pulse_glide_state() const noexcept { return png_; }
   /// The other vehicles now (true positions).
