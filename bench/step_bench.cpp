@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pgaccs/experiments/random_maneuvers.h"
 #include "pgaccs/experiments/sweep.h"
 #include "pgaccs/io/optimize_file.h"
 #include "pgaccs/io/output.h"
@@ -281,5 +282,22 @@ void BM_PlatoonHour(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
 BENCHMARK(BM_PlatoonHour)->Args({10, 1})->Args({100, 1})->Args({10, 2})->Args({100, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The random safety population on one thread (`pgaccs maneuvers --random 90 --seed 7 --threads 1`):
+// 90 scenarios, ten of each class, each generated, classified on the bare ACC's run (the braking
+// search of docs/safety.md), judged, and run with every layer where beyond the authority. Items
+// are scenarios.
+void BM_RandomManeuvers(benchmark::State& state) {
+  RandomManeuverOptions o;
+  o.count = 90;
+  o.seed = 7;
+  o.threads = 1;
+  for (auto _ : state) {
+    const std::vector<RandomManeuverResult> r = run_random_maneuvers(o);
+    benchmark::DoNotOptimize(r.back().threat.needed_decel_mps2);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 90);
+}
+BENCHMARK(BM_RandomManeuvers)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
