@@ -158,6 +158,7 @@ class StringCars {
     }
   }
   [[nodiscard]] std::size_t size() const noexcept { return rows.size(); }
+  [[nodiscard]] const Scenario& given(std::size_t k) const noexcept { return k == 0 ? first_ : followers_[k - 1]; }
   [[nodiscard]] Scenario scenario(std::size_t k) const {
     Scenario s = k == 0 ? first_ : followers_[k - 1];
     if (k > 0) {
@@ -276,8 +277,18 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
       const PlatoonCar& before = cars.rows[k - 1];
       s.traffic.push_back(recorded_lead(before, SpeedRecord{}, car.initial_gap_m));
       stop_at(s, first_stop_s);
+      // Room for the whole record of the car ahead: a point a step of its own (on a finer step
+      // than this car's, more than this car's steps).
+      const Scenario& given_ahead = cars.given(k - 1);
+      double ahead_steps = planned_steps(given_ahead);
+      if (k > 1) {  // a follower too: it stops where the first car does
+        Scenario timed;
+        timed.dt_s = given_ahead.dt_s;
+        stop_at(timed, first_stop_s);
+        ahead_steps = planned_steps(timed);
+      }
       SpeedProfile& p = s.traffic.front().speed;
-      p.reserve(static_cast<std::size_t>(planned_steps(s)) + 1);
+      p.reserve(static_cast<std::size_t>(std::min(ahead_steps, static_cast<double>(given_ahead.max_steps))) + 1);
       while (!covers(p, look_ahead_s, lead_complete)) lead_complete = feeds[k - 1]->take(p);
       if (lead_complete) stop_at(s, feeds[0]->final_duration_s());
       sim = std::make_unique<Simulator>(std::move(s));
