@@ -245,6 +245,16 @@ struct PlatoonFeed {
 
 namespace {
 
+// Every follower's checks with its stop (the first car's duration, or its stop time, which it may
+// reach sooner, never later). @throws InputError the first follower's, as car after car throws it
+void check_followers(const StringCars& cars, double stop_s) {
+  for (std::size_t k = 1; k < cars.size(); ++k) {
+    Scenario s = cars.scenario(k);  // (no lead yet: one at a time)
+    stop_at(s, stop_s);
+    validate_scenario(s);
+  }
+}
+
 // Whether a follower's look-ups up to `horizon_s` find what they would in the whole record: a point
 // beyond the horizon (each look-up reads the points up to the first after its time), or the end.
 bool covers(const SpeedProfile& p, double horizon_s, bool complete) { return complete || p.end_s() > horizon_s; }
@@ -318,11 +328,19 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
       options.progress(++finished, total);
     }
   };
+  // A first car that stops at a distance runs alone first: then its duration, the followers'
+  // stop, is known, and they are checked with it before any of them runs.
+  const bool first_alone = std::isnan(first_stop_s);
+  if (first_alone) {
+    run_car(0);
+    first_stop_s = feeds[0]->final_duration_s();
+    check_followers(cars, first_stop_s);
+  }
   std::vector<std::thread> threads;
   std::mutex error_mutex;
   for (std::size_t w = 0; w < workers; ++w) {
     threads.emplace_back([&, w] {
-      for (std::size_t k = w; k < total; k += workers) {
+      for (std::size_t k = w == 0 && first_alone ? workers : w; k < total; k += workers) {
         try {
           run_car(k);
         } catch (...) {
@@ -344,23 +362,20 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
 // Whether the string may run as a pipeline: its followers' stop (the first car's stop time, which
 // it may reach sooner, never later) passes the followers' checks, so that no error arrives
 // elsewhere than car after car.
+// A first car that stops only at a distance has no stop time to give: its followers' stop is known
+// when it ends, so it runs first, alone, and the followers are checked then (first_stop_s NaN).
 bool pipeline_possible(const StringCars& cars, double& first_stop_s) {
   if (cars.size() < 2) return false;
   const Scenario first = cars.scenario(0);
   double stop_s = first.stop.time_s;
   if (first.cycle && !std::isfinite(stop_s)) stop_s = first.cycle->duration_s();
-  if (!std::isfinite(stop_s)) return false;
   try {
     validate_scenario(first);
-    for (std::size_t k = 1; k < cars.size(); ++k) {
-      Scenario s = cars.scenario(k);  // (no lead yet: one at a time)
-      stop_at(s, stop_s);
-      validate_scenario(s);
-    }
+    if (std::isfinite(stop_s)) check_followers(cars, stop_s);
   } catch (const InputError&) {
     return false;  // car after car tells which car and why
   }
-  first_stop_s = stop_s;
+  first_stop_s = std::isfinite(stop_s) ? stop_s : kNaN;
   return true;
 }
 

@@ -97,6 +97,41 @@ TEST(Platoon, AStringCanFollowAFirstCarOnAFreeRoadOrACycle) {
   }
 }
 
+// A first car that stops only at a distance runs alone first, then its followers all at once with
+// its duration as their stop; a follower that cannot run that long is refused with the message car
+// after car gives, before any follower runs.
+TEST(Platoon, AFirstCarThatStopsAtADistanceRunsFirstAndItsFollowersAreCheckedWithItsDuration) {
+  Scenario first = test::shipped("c_png_trip");
+  first.stop.distance_m = 500.0;
+  Scenario follower = test::shipped("platoon_dip");
+  follower.controller.set_speed_mps = first.controller.set_speed_mps;
+  PlatoonOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const PlatoonResult alone = run_platoon(first, {follower, follower, follower}, one);
+  const PlatoonResult together = run_platoon(first, {follower, follower, follower}, two);
+  EXPECT_EQ(platoon_csv(alone), platoon_csv(together));
+  for (std::size_t k = 1; k < alone.cars.size(); ++k) {
+    EXPECT_EQ(test::summary_text(alone.cars[k].run.summary), test::summary_text(together.cars[k].run.summary)) << k;
+    EXPECT_EQ(together.cars[k].run.summary.duration_s, together.cars[0].run.summary.duration_s) << k;
+  }
+  Scenario short_follower = follower;
+  short_follower.max_steps = 100;  // fewer steps than the first car's duration takes
+  std::string message_alone, message_together;
+  try {
+    (void)run_platoon(first, {follower, short_follower}, one);
+  } catch (const InputError& e) {
+    message_alone = e.what();
+  }
+  try {
+    (void)run_platoon(first, {follower, short_follower}, two);
+  } catch (const InputError& e) {
+    message_together = e.what();
+  }
+  EXPECT_NE(message_alone.find("max_steps"), std::string::npos) << message_alone;
+  EXPECT_EQ(message_alone, message_together);
+}
+
 // Without traces a string holds only the car ahead's speed profile, and its numbers are the same.
 TEST(Platoon, WithoutTracesTheNumbersAreTheSame) {
   const Scenario s = test::shipped("platoon_dip");
