@@ -17,9 +17,9 @@
 
 namespace pgaccs {
 
-inline constexpr double kBrakingSearchDt_s = 0.002;   ///< the search's time step
+inline constexpr double kBrakingSearchDt_s = 0.002;       ///< the search's time step
 inline constexpr double kBrakingSearchHorizon_s = 120.0;  ///< a trial ends here (no contact)
-inline constexpr double kBrakingSearchMax_mps2 = 30.0;  ///< beyond this no deceleration avoids
+inline constexpr double kBrakingSearchMax_mps2 = 30.0;    ///< the bisection's upper end
 
 /// Vehicle `o` from t0 (its rear at `rear_x_m` then) on the search's time grid: step k's time
 /// (t0 plus k steps, summed as a trial sums them) and where its rear is then. Neither depends on
@@ -34,8 +34,8 @@ class LeadPath {
   LeadPath(const OtherVehicle& o, double t0_s, double rear_x_m, std::vector<Point>& room);
   [[nodiscard]] double t0_s() const noexcept { return t0_s_; }
   [[nodiscard]] double exit_time_s() const noexcept { return exit_time_s_; }
-  [[nodiscard]] double start_rear_x_m() const noexcept { return rear_x_m_; }
-  [[nodiscard]] const SpeedProfile& speed() const noexcept { return speed_; }
+  [[nodiscard]] double start_rear_x_m() const noexcept { return rear_x_m_; }  ///< at t0
+  [[nodiscard]] const SpeedProfile& speed() const noexcept { return speed_; }  ///< the vehicle's script
   /// Step k >= 1.
   const Point& at(std::size_t k) {
     while (points_.size() < k) extend();
@@ -52,12 +52,13 @@ class LeadPath {
 
 /// What the rest of a trial shows from step k (time t_s; the ego at x_m, v_mps) when the ego
 /// brakes by `dv_mps` a step for good (its ramp done; dv = fl(decel dt)): there its speeds and
-/// positions are closed forms (v_k - i dv; x_k + dt (i v_k - dv i^2 / 2), the trapezoids' sum),
-/// read against the lead's path at every step at once instead of one step after another. The
-/// trial's own sums differ from the closed forms by round-off only, bounded here. `avoids`: +1
-/// (no contact: the ego stops, the lead leaves or the horizon comes first), -1 (contact), or 0
-/// when a step is within the bound of the edge; then `until_step` is that step, to which the trial
-/// steps on as before (and looks ahead again from there).
+/// positions are closed forms (v_k - i dv; x_k + dt (i v_k - dv i^2 / 2), the trapezoids' sum).
+/// Where the gap is wider than the ego can close before the next look, it leaps ahead (the lead's
+/// rear bounded from below by its profile); near the lead it takes the steps one at a time, from
+/// the path's own points. The trial's own sums differ from the closed forms by round-off only,
+/// bounded here. `avoids`: +1 (no contact: the ego stops, the lead leaves or the horizon comes
+/// first), -1 (contact), or 0 when a step is within the bound of contact or of rest; then
+/// `until_step` is that step, to which the trial steps on as before (and looks ahead from there).
 struct TrialForesight {
   int avoids = 0;
   std::size_t until_step = 0;
