@@ -3,7 +3,7 @@
 // without a zero-command gap, and a seeded population of random maneuvers over every documented
 // class (`pgaccs maneuvers --random`): no contact inside the authority.
 //
-// CI runs PGACCS_RANDOM_MANEUVERS (default 2700: 300 a class); the documented long run is
+// CI runs PGACCS_RANDOM_MANEUVERS (default 9000: 1,000 a class, about 9 s on 2 cores); the documented long run is
 //   build/pgaccs maneuvers --random 100000 --seed 1 --out out/random
 
 #include <fmt/format.h>
@@ -138,7 +138,7 @@ TEST(RandomManeuvers, SameSeedSameScenarioAndEveryClassLoads) {
 TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
   const char* env = std::getenv("PGACCS_RANDOM_MANEUVERS");
   RandomManeuverOptions o;
-  o.count = env ? std::strtoull(env, nullptr, 10) : 2700;
+  o.count = env ? std::strtoull(env, nullptr, 10) : 9000;
   o.seed = 20261217;
   const std::vector<RandomManeuverResult> results = run_random_maneuvers(o);
   std::map<std::string, int> inside;
