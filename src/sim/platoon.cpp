@@ -290,13 +290,8 @@ void run_pipeline(StringCars& cars, std::size_t workers, double first_stop_s, co
       // Room for the whole record of the car ahead: a point a step of its own (on a finer step
       // than this car's, more than this car's steps).
       const Scenario& given_ahead = cars.given(k - 1);
-      double ahead_steps = planned_steps(given_ahead);
-      if (k > 1) {  // a follower too: it stops where the first car does
-        Scenario timed;
-        timed.dt_s = given_ahead.dt_s;
-        stop_at(timed, first_stop_s);
-        ahead_steps = planned_steps(timed);
-      }
+      // (A follower too stops where the first car does.)
+      const double ahead_steps = k > 1 ? planned_steps(first_stop_s, given_ahead.dt_s) : planned_steps(given_ahead);
       SpeedProfile& p = s.traffic.front().speed;
       p.reserve(static_cast<std::size_t>(std::min(ahead_steps, static_cast<double>(given_ahead.max_steps))) + 1);
       while (!covers(p, look_ahead_s, lead_complete)) lead_complete = feeds[k - 1]->take(p);

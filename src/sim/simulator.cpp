@@ -34,8 +34,10 @@ double planned_steps(const Scenario& s) noexcept {
     const double v = std::max(1.0, 0.5 * s.controller.set_speed_mps);
     t = s.stop.distance_m / v;
   }
-  return std::ceil(t / s.dt_s) + 1.0;
+  return planned_steps(t, s.dt_s);
 }
+
+double planned_steps(double stop_time_s, double dt_s) noexcept { return std::ceil(stop_time_s / dt_s) + 1.0; }
 
 void validate_scenario(const Scenario& s) {
   const auto& v = s.vehicle;

@@ -153,6 +153,8 @@ void validate_scenario(const Scenario& s);
 /// Steps a run would take (stop time / dt, or for a distance stop the distance at half the set
 /// speed), as a double so that absurd values cannot overflow.
 [[nodiscard]] double planned_steps(const Scenario& s) noexcept;
+/// Steps a run that stops at `stop_time_s` takes at `dt_s` (planned_steps of a timed run).
+[[nodiscard]] double planned_steps(double stop_time_s, double dt_s) noexcept;
 
 /// Convenience: build, run, return.
 [[nodiscard]] RunResult simulate(const Scenario& s, const RunOptions& options = {});
