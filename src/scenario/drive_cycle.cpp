@@ -206,8 +206,10 @@ DriveCycle load_cycle_csv(const std::string& path) {
   const std::vector<double>& t = cycle.profile.times_s();
   if (gc >= 0) {
     // The grade of each row where the schedule stands then: the road under a car that follows it.
+    // (The rows' times rise: one odometer reads them all, where distance_m(0, t) walks every row.)
+    SpeedProfile::Odometer odometer(cycle.profile, 0.0);
     for (std::size_t r = 0; r < t.size(); ++r) {
-      const double x = cycle.profile.distance_m(0.0, t[r]);
+      const double x = odometer.distance_m(t[r]);
       if (!cycle.grade_x_m.empty() && x <= cycle.grade_x_m.back()) {
         cycle.grade.back() = table.rows[r][gc];  // standing: the last grade given at this place
         continue;

@@ -89,18 +89,7 @@ double SpeedProfile::distance_m(double t0_s, double t1_s, std::size_t& cursor) c
   return total;
 }
 
-double SpeedProfile::distance_m(double t0_s, double t1_s) const noexcept {
-  if (t_.empty() || t1_s <= t0_s) return 0.0;
-  double total = 0.0, t = t0_s, v = speed_mps(t0_s);
-  auto k = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t0_s) - t_.begin());
-  for (; k < t_.size() && t_[k] < t1_s; ++k) {
-    total += 0.5 * (v + v_[k]) * (t_[k] - t);
-    t = t_[k];
-    v = v_[k];
-  }
-  total += 0.5 * (v + speed_mps(t1_s)) * (t1_s - t);
-  return total;
-}
+double SpeedProfile::distance_m(double t0_s, double t1_s) const noexcept { return Odometer(*this, t0_s).distance_m(t1_s); }
 
 SpeedProfile::Odometer::Odometer(const SpeedProfile& profile, double t0_s) noexcept
     : profile_(&profile),

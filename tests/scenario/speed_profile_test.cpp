@@ -1,9 +1,10 @@
-// The odometer of a speed profile: each reading is distance_m(t0, t1) to the bit, over random
-// profiles and random rising times (on the profile's points, between them, before the first and
-// after the last, and repeated).
+// The odometer of a speed profile: each reading, and distance_m(t0, t1), is the distance by its
+// definition to the bit, over random profiles and random rising times (on the profile's points,
+// between them, before the first and after the last, and repeated).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <random>
@@ -28,6 +29,22 @@ SpeedProfile random_profile(std::mt19937_64& rng) {
   return SpeedProfile(std::move(t), std::move(v));
 }
 
+// The distance by its definition: the trapezoids from t0 to each point after it, then to t1.
+double plain_distance(const SpeedProfile& p, double t0, double t1) {
+  const std::vector<double>& t = p.times_s();
+  const std::vector<double>& v = p.speeds_mps();
+  if (t.empty() || t1 <= t0) return 0.0;
+  double total = 0.0, at = t0, speed = p.speed_mps(t0);
+  auto k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), t0) - t.begin());
+  for (; k < t.size() && t[k] < t1; ++k) {
+    total += 0.5 * (speed + v[k]) * (t[k] - at);
+    at = t[k];
+    speed = v[k];
+  }
+  total += 0.5 * (speed + p.speed_mps(t1)) * (t1 - at);
+  return total;
+}
+
 }  // namespace
 
 TEST(SpeedProfileOdometer, EveryReadingIsDistanceFromTheStartToTheBit) {
@@ -40,10 +57,11 @@ TEST(SpeedProfileOdometer, EveryReadingIsDistanceFromTheStartToTheBit) {
     SpeedProfile::Odometer odometer(p, t0);
     double t1 = t0 - 1.0;  // from before the start: no distance yet
     while (t1 < p.end_s() + 20.0) {
-      const double want = p.distance_m(t0, t1);
+      const double want = plain_distance(p, t0, t1);
       const double got = odometer.distance_m(t1);
       ASSERT_EQ(std::bit_cast<std::uint64_t>(want), std::bit_cast<std::uint64_t>(got))
           << "case " << c << ", t0 = " << t0 << ", t1 = " << t1 << ": " << want << " against " << got;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(want), std::bit_cast<std::uint64_t>(p.distance_m(t0, t1)));
       ++readings;
       // The next time: on a point of the profile, a small or large step, or the same time again.
       const int how = static_cast<int>(rng() % 6);

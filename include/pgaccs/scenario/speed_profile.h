@@ -40,9 +40,9 @@ class SpeedProfile {
   [[nodiscard]] double distance_m(double t0_s, double t1_s, std::size_t& cursor) const noexcept;
 
   /// Distance covered since a fixed start time, read at times that only grow: each reading is
-  /// distance_m(t0, t1) to the bit (the same sums in the same order), at O(1) a reading where
-  /// distance_m(t0, t1) walks every point from t0 again. For a kinematic check that steps many
-  /// small steps out from one moment (the maneuver suite's threat classification).
+  /// distance_m(t0, t1) to the bit (which is one reading of a fresh odometer), at O(1) a reading
+  /// where distance_m(t0, t1) walks every point from t0 again. For many readings out from one
+  /// moment (the maneuver suite's threat classification, a cycle's grade rows).
   class Odometer {
    public:
     Odometer(const SpeedProfile& profile, double t0_s) noexcept;
