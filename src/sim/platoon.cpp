@@ -160,7 +160,7 @@ class StringCars {
   [[nodiscard]] std::size_t size() const noexcept { return rows.size(); }
   [[nodiscard]] const Scenario& given(std::size_t k) const noexcept { return k == 0 ? first_ : followers_[k - 1]; }
   [[nodiscard]] Scenario scenario(std::size_t k) const {
-    Scenario s = k == 0 ? first_ : followers_[k - 1];
+    Scenario s = given(k);
     if (k > 0) {
       s.initial_speed_mps = rows[k].initial_speed_mps;
       s.traffic.clear();  // (its lead is the car ahead)

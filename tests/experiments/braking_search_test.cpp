@@ -106,12 +106,13 @@ Case random_case(std::mt19937_64& rng, int index) {
       c.kind = "braking, then leaving the lane";
       to(in(0.0, 5.0), speed.back());
       to(in(1.0, 8.0), speed.back() * in(0.0, 0.8));
-      c.lead.exit_time_s = in(1.0, 15.0);
+      c.lead.exit_time_s = in(1.0, 15.0);  // after the threat begins (below)
       break;
   }
   c.lead.name = "lead";
   c.lead.speed = SpeedProfile(std::move(t), std::move(speed));
   c.t0 = in(0.0, 30.0);  // the threat begins somewhere in the run
+  c.lead.exit_time_s += c.t0;
   c.ego_x = in(0.0, 2000.0);
   c.ego_v = v;
   c.lead_x = c.ego_x + in(0.3, 150.0);
