@@ -115,8 +115,9 @@ class ThreatWatch {
     const OtherVehicleState& o = sim.traffic_states()[i];
     const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
     const double jerk = ctl.acc_authority.iso15622 ? lim.jerk_max_mps3 : 1e3;
-    // What the tyres can give on this road bounds any authority (mu g).
-    const double grip = s.road.tyre.friction_coefficient * s.vehicle.body.gravity_mps2;
+    // What the tyres can give on this road bounds any authority: mu g on the flat, less on the
+    // steepest downhill ahead (the rolling and air resistance that add to it are not counted).
+    const double grip = grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, s.road.least_grade_from(ego.x_m));
     const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
     // A controller acts on what its sensor has told it: from the first control step after the event
     // (one step), plus the measurement's age.

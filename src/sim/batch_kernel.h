@@ -176,9 +176,10 @@ __attribute__((flatten)) void step_group(const LaneModel& m, BatchLanes& L, std:
   const M brake = cycle ? brakes(ctl.drive_brake, accel_cmd, a_slide) && !hold : brakes(ctl.drive_brake, accel_cmd, a_slide);
   // Held by the brakes there is no speed error to integrate: the integral does not wind down.
   if (cycle && Ops::any(hold)) integral = lane_select(hold, lane_max(T(0.0), integral), integral);
-  const T drive_demand_N =
-      lane_select(drive, lane_clamp(drive_force_N(body, load, accel_cmd), T(0.0), T(m.grip_N)), T(0.0));
-  const T brake_demand_N = lane_select(brake, lane_min(brake_force_N(body, load, accel_cmd), T(m.grip_N)), T(0.0));
+  const T drive_demand_N = lane_select(
+      drive, lane_clamp(drive_force_N(body, load, accel_cmd), T(0.0), drive_force_limit_N(body, load, m.grip_N)), T(0.0));
+  const T brake_demand_N =
+      lane_select(brake, lane_min(brake_force_N(body, load, accel_cmd), brake_force_limit_N(body, load, m.grip_N)), T(0.0));
   const T motor_wheel_demand_N = veh.brakes.strategy == BrakeStrategy::RegenFirst
                                      ? lane_select(drive, drive_demand_N, lane_select(brake, T(-brake_demand_N), T(0.0)))
                                      : drive_demand_N;  // (a slide's demand is +0, as the Simulator's)

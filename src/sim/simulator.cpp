@@ -320,11 +320,13 @@ __attribute__((always_inline)) inline Simulator::Actuation Simulator::actuate(do
     pi_.integral_m = std::max(0.0, pi_.integral_m);
   }
 
-  // Force demands, within the tyres' grip, and the gear.
+  // Force demands, with the tyre force within the tyres' grip, and the gear.
   const double grip_N = tyre_force_limit_N(s.road.tyre, body.mass_kg, body.gravity_mps2, grade);
   double drive_demand_N = 0.0, brake_demand_N = 0.0;
-  if (a.action == Action::Drive) drive_demand_N = std::clamp(drive_force_N(body, load, accel_cmd), 0.0, grip_N);
-  if (a.action == Action::Brake) brake_demand_N = std::min(brake_force_N(body, load, accel_cmd), grip_N);
+  if (a.action == Action::Drive) {
+    drive_demand_N = std::clamp(drive_force_N(body, load, accel_cmd), 0.0, drive_force_limit_N(body, load, grip_N));
+  }
+  if (a.action == Action::Brake) brake_demand_N = std::min(brake_force_N(body, load, accel_cmd), brake_force_limit_N(body, load, grip_N));
   const double motor_wheel_demand_N =
       a.action == Action::Drive ? drive_demand_N
       : (a.action == Action::Brake && veh.brakes.strategy == BrakeStrategy::RegenFirst) ? -brake_demand_N

@@ -11,9 +11,12 @@
 #include <cmath>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/random_maneuvers.h"
+#include "pgaccs/io/scenario_file.h"
+#include "pgaccs/units.h"
 #include "test_util.h"
 
 using namespace pgaccs;
@@ -313,17 +316,86 @@ TEST(Engagement, SetSpeedStepsAndNoSetSpeedTurnTheSystemOff) {
   }
 }
 
-TEST(TyreGrip, BoundsEveryBrakingForce) {
-  // On ice (mu 0.2) no layer can brake harder than 0.2 g.
-  Scenario s = following(100.0, 20.0);
-  s.road.tyre.friction_coefficient = 0.2;
-  s.traffic.push_back(vehicle(80.0, {0.0}, {0.0}));
-  const RunResult r = simulate(with_safety_layers(s, true, true, true));
-  const double limit = 0.2 * s.vehicle.body.gravity_mps2 * s.vehicle.body.mass_kg;
-  for (const TraceRow& row : r.trace) {
-    EXPECT_LE(row.hydraulic_force_N + row.regen_force_N, limit * (1.0 + 1e-9)) << row.t_s;
+// The tyres' force, from the car's motion: M a = F_tyre - R over the step (R the road load at
+// its start speed). The wheels' force also spins the rotating parts (M_e - M) up or down, which
+// the tyres do not carry, so at the grip the car brakes at (mu M g cos + R) / M, mu g and more.
+double tyre_force_N(const Scenario& s, const TraceRow& before, const TraceRow& row) {
+  const VehicleBodyParams& b = s.vehicle.body;
+  const RoadLoad load = road_load(b, before.v_mps, s.road.grade_at(before.x_m));
+  return b.mass_kg * row.accel_mps2 + load.total_N();
+}
+
+TEST(TyreGrip, TheTyreForceStaysWithinTheGripAndReachesIt) {
+  // On ice (mu 0.2), on the flat and on 6 % either way: every layer braking for a stopped car.
+  for (const double grade : {0.0, 0.06, -0.06}) {
+    Scenario s = following(100.0, 20.0);
+    s.road.tyre.friction_coefficient = 0.2;
+    if (grade != 0.0) {
+      s.road.x_m = {0.0};
+      s.road.grade = {grade};
+    }
+    s.traffic.push_back(vehicle(80.0, {0.0}, {0.0}));
+    const RunResult r = simulate(with_safety_layers(s, true, true, true));
+    const VehicleBodyParams& b = s.vehicle.body;
+    const double grip = tyre_force_limit_N(s.road.tyre, b.mass_kg, b.gravity_mps2, grade);
+    double most_braking = 0.0;
+    for (std::size_t i = 1; i < r.trace.size(); ++i) {
+      if (r.trace[i].v_mps == 0.0) break;  // stopped in the step: the body gave up force
+      const double f = tyre_force_N(s, r.trace[i - 1], r.trace[i]);
+      EXPECT_LE(std::abs(f), grip * (1.0 + 1e-9)) << grade << " " << r.trace[i].t_s;
+      most_braking = std::max(most_braking, -f);
+    }
+    EXPECT_NEAR(most_braking, grip, grip * 1e-9) << grade << ": the brakes did not reach the grip";
+    EXPECT_TRUE(r.summary.collision) << grade;  // 38.6 m/s^2 of need on ice: physics, not a fault
   }
-  EXPECT_TRUE(r.summary.collision);  // 38.6 m/s^2 of need on ice: physics, not a fault
+  // Launching on ice: the drive force too (a car from rest to 100 km/h behind nothing).
+  Scenario go = following(0.0, 10.0);
+  go.road.tyre.friction_coefficient = 0.1;
+  go.controller.set_speed_mps = kmh_to_mps(100.0);
+  go.controller.pi.accel_max_mps2 = 3.0;
+  const RunResult g = simulate(go);
+  const VehicleBodyParams& b = go.vehicle.body;
+  const double grip = tyre_force_limit_N(go.road.tyre, b.mass_kg, b.gravity_mps2, 0.0);
+  double most_driving = 0.0;
+  for (std::size_t i = 1; i < g.trace.size(); ++i) {
+    const double f = tyre_force_N(go, g.trace[i - 1], g.trace[i]);
+    EXPECT_LE(f, grip * (1.0 + 1e-9)) << g.trace[i].t_s;
+    most_driving = std::max(most_driving, f);
+  }
+  EXPECT_NEAR(most_driving, grip, grip * 1e-9) << "the drive did not reach the grip";
+}
+
+// Regression (found by `maneuvers --random` on seeds 2-5): on low grip the tyres bounded the
+// wheels' force, which also brakes the rotating parts, so the car braked at mu g / 1.1 and hit a
+// car it had the grip to stop for. Each is inside the authority and must not touch.
+TEST(TyreGrip, LowGripScenariosInsideTheAuthorityEndWithoutContact) {
+  for (const auto& [seed, index] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{
+           {2, 4426}, {3, 20419}, {4, 24739}, {5, 24478}, {5, 26125}}) {
+    const std::string toml = random_maneuver_toml(seed, index);
+    const Scenario s = load_scenario_text(toml, "r.toml", repo_path("scenarios")).scenario;
+    ASSERT_TRUE(classify_threat(s).inside()) << seed << " " << index;
+    EXPECT_FALSE(run_bare(s).collision) << seed << " " << index << "\n" << toml;
+  }
+}
+
+// Low grip on a downhill: the tyres give less than mu g there (g (mu cos - sin)), and the
+// classification must not promise what they cannot give. Low-grip scenarios of the population,
+// each put on a downhill of 2-8 %: inside the authority, none may touch.
+TEST(TyreGrip, OnALowGripDownhillNoScenarioInsideTheAuthorityTouches) {
+  int inside = 0, beyond = 0;
+  for (std::uint64_t i = 0; i < 400; ++i) {
+    Scenario s = load_scenario_text(random_maneuver_toml(11, i, {"low_mu"}), "r.toml", repo_path("scenarios")).scenario;
+    s.road.x_m = {0.0};
+    s.road.grade = {-0.02 - 0.06 * static_cast<double>(i % 7) / 6.0};
+    if (classify_threat(s).inside()) {
+      ++inside;
+      EXPECT_FALSE(run_bare(s).collision) << i << " on " << s.road.grade[0] << "\n" << random_maneuver_toml(11, i, {"low_mu"});
+    } else {
+      ++beyond;
+    }
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(beyond, 20);
 }
 
 // Standing behind a standing car the ego does not creep: a small gap error stays; a larger one

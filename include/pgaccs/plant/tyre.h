@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// Tyre-road friction: the longitudinal force the four tyres can transmit is at most
-/// mu M g cos(theta) (no load transfer, all wheels braked). It bounds every braking force,
-/// however it is commanded (ACC, driver, AEB), and the drive force.
+/// mu M g cos(theta) (no load transfer, all wheels braked). It bounds the tyres' braking force,
+/// however it is commanded (ACC, driver, AEB), and their drive force (vehicle.h: the wheels may
+/// apply more, by what spins the rotating parts up or down).
 
 namespace pgaccs {
 
@@ -15,5 +16,8 @@ struct TyreRoadParams {
 /// Largest longitudinal tyre force, N.
 [[nodiscard]] double tyre_force_limit_N(const TyreRoadParams& p, double mass_kg, double gravity_mps2,
                                         double grade) noexcept;
+/// The deceleration the tyres alone can give on a grade (rise over run): g (mu cos theta + sin theta),
+/// mu g on the flat. Rolling and air resistance add to it; a downhill takes from it.
+[[nodiscard]] double grip_decel_mps2(const TyreRoadParams& p, double gravity_mps2, double grade) noexcept;
 
 }  // namespace pgaccs

@@ -57,6 +57,25 @@ template <class T>
   return speed_after_step_mps<double>(p, v_mps, load, wheel_force_N, hydraulic_force_N, dt_s);
 }
 
+/// The tyres carry at most `grip_N` (tyre.h) between road and car; the wheels' force (the motor's
+/// and the brakes') also spins the rotating parts (M_e - M) up or down, which the tyres do not
+/// carry. Driving, M a = F_tyre - R and M_e a = F_wheel - R, so
+/// F_tyre = (M F_wheel + (M_e - M) R) / M_e: the largest drive force at the wheels whose tyre force
+/// stays within the grip is (M_e grip - (M_e - M) R) / M (R: the road load, grade included).
+template <class T>
+[[nodiscard]] inline T drive_force_limit_N(const VehicleBodyParams& p, const RoadLoadOf<T>& load, double grip_N) noexcept {
+  const double m = p.mass_kg, me = p.equivalent_mass_kg();
+  return lane_max(T(0.0), T((me * grip_N - (me - m) * load.total_N()) / m));
+}
+/// Braking, M a = -F_tyre - R and M_e a = -F_brake - R: the largest brake force at the wheels
+/// (regen and friction) whose tyre force stays within the grip is (M_e grip + (M_e - M) R) / M.
+/// At it the car decelerates at (grip + R) / M: mu g and the road load, as the tyres allow.
+template <class T>
+[[nodiscard]] inline T brake_force_limit_N(const VehicleBodyParams& p, const RoadLoadOf<T>& load, double grip_N) noexcept {
+  const double m = p.mass_kg, me = p.equivalent_mass_kg();
+  return lane_max(T(0.0), T((me * grip_N + (me - m) * load.total_N()) / m));
+}
+
 /// The step from v0 to v1 (explicit Euler on v, trapezoid on x): its acceleration and distance,
 /// and x moved on by that distance.
 template <class T>

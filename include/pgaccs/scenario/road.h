@@ -15,6 +15,8 @@ struct RoadParams {
   TyreRoadParams tyre;
 
   [[nodiscard]] double grade_at(double x_m) const noexcept;
+  /// The least grade (the steepest downhill) anywhere from x_m on.
+  [[nodiscard]] double least_grade_from(double x_m) const noexcept;
 };
 
 }  // namespace pgaccs
