@@ -97,7 +97,13 @@ void check_text(std::string& text, const std::string& name) {
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: file not found", path));
+  if (!fs::is_regular_file(path, ec)) {
+    // Say what is there instead: a directory or a device is a wrong path, not a missing file.
+    const fs::file_status st = fs::status(path, ec);
+    if (st.type() == fs::file_type::directory) throw InputError(fmt::format("{}: is a directory, not a file", path));
+    if (fs::exists(st)) throw InputError(fmt::format("{}: not a regular file", path));
+    throw InputError(fmt::format("{}: file not found", path));
+  }
   const auto size = fs::file_size(path, ec);
   if (ec) throw InputError(fmt::format("{}: cannot be read ({})", path, ec.message()));
   if (size > max_bytes) {
