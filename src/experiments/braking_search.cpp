@@ -98,14 +98,14 @@ TrialForesight foresee_trial(std::size_t k, double t_s, double x_m, double v_mps
   }
 }
 
-double least_avoiding_decel_mps2(double jerk, double ego_x, double ego_v, LeadPath& lead, double delay_s) {
+double least_avoiding_decel_mps2(double jerk, double ego_x, double ego_v, double ego_a, LeadPath& lead, double delay_s) {
   const NoSpeedLimit unlimited;
-  if (avoids_contact(0.0, jerk, ego_x, ego_v, lead, unlimited, delay_s)) return 0.0;
-  if (!avoids_contact(kBrakingSearchMax_mps2, jerk, ego_x, ego_v, lead, unlimited, delay_s)) return kInf;
+  if (avoids_contact(0.0, jerk, ego_x, ego_v, ego_a, lead, unlimited, delay_s)) return 0.0;
+  if (!avoids_contact(kBrakingSearchMax_mps2, jerk, ego_x, ego_v, ego_a, lead, unlimited, delay_s)) return kInf;
   double lo = 0.0, hi = kBrakingSearchMax_mps2;
   for (int k = 0; k < kBisections; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (avoids_contact(mid, jerk, ego_x, ego_v, lead, unlimited, delay_s) ? hi : lo) = mid;
+    (avoids_contact(mid, jerk, ego_x, ego_v, ego_a, lead, unlimited, delay_s) ? hi : lo) = mid;
   }
   return hi;
 }

@@ -120,16 +120,19 @@ class ThreatWatch {
     const double grip = grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, s.road.least_grade_from(ego.x_m));
     const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
     // A controller acts on what its sensor has told it: from the first control step after the event
-    // (one step), plus the measurement's age.
+    // (one step), plus the measurement's age. Until then it does what it did: an ego speeding up
+    // goes on doing so, and its braking grows at the jerk limit from there (one already braking is
+    // given no credit for it: it may have been easing off).
     const double delay = ctl.radar.latency_s + s.dt_s;
+    const double accel = std::max(0.0, sim.accel_mps2());
     // The lead's path on the search's grid: up to 60,000 points, its room kept by each thread from
     // one scenario to the next (a population runs thousands).
     thread_local std::vector<LeadPath::Point> room;
     LeadPath path(s.traffic[i], t, o.x_m, room);
-    const double need = least_avoiding_decel_mps2(jerk, ego.x_m, ego.v_mps, path, delay);
+    const double need = least_avoiding_decel_mps2(jerk, ego.x_m, ego.v_mps, accel, path, delay);
     // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
     // grip) applied from the threat's start plus the sensor's latency avoids contact.
-    const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, path, [&](double v) {
+    const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, accel, path, [&](double v) {
       return std::min(grip, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
                                                        : -ctl.pi.decel_max_mps2);
     }, delay);

@@ -29,15 +29,16 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The definition: braking at decel (reached at jerk after the delay, never beyond limit(v)),
-// stepped 2 ms at a time to its end, the lead where its profile has taken it since t0.
+// The definition: the ego's acceleration ego_a held through the delay, then braking at decel
+// (reached at jerk from there, never beyond limit(v)), stepped 2 ms at a time to its end, the lead
+// where its profile has taken it since t0.
 template <class Limit>
-bool plain_avoids(double decel, double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o, double lead_x,
-                  Limit limit, double delay) {
+bool plain_avoids(double decel, double jerk, double t0, double ego_x, double ego_v, double ego_a, const OtherVehicle& o,
+                  double lead_x, Limit limit, double delay) {
   constexpr double dt = 0.002;
-  double x = ego_x, v = ego_v, t = t0, a = 0.0;
+  double x = ego_x, v = ego_v, t = t0, a = -ego_a;
   while (v > 0.0 && t < t0 + 120.0) {
-    a = t < t0 + delay ? 0.0 : std::min({decel, limit(v), a + jerk * dt});
+    a = t < t0 + delay ? -ego_a : std::min({decel, limit(v), a + jerk * dt});
     const double v1 = std::max(0.0, v - a * dt);
     x += 0.5 * (v + v1) * dt;
     v = v1;
@@ -48,14 +49,15 @@ bool plain_avoids(double decel, double jerk, double t0, double ego_x, double ego
   return true;
 }
 
-double plain_least(double jerk, double t0, double ego_x, double ego_v, const OtherVehicle& o, double lead_x, double delay) {
+double plain_least(double jerk, double t0, double ego_x, double ego_v, double ego_a, const OtherVehicle& o, double lead_x,
+                   double delay) {
   const auto none = [](double) { return kInf; };
-  if (plain_avoids(0.0, jerk, t0, ego_x, ego_v, o, lead_x, none, delay)) return 0.0;
-  if (!plain_avoids(30.0, jerk, t0, ego_x, ego_v, o, lead_x, none, delay)) return kInf;
+  if (plain_avoids(0.0, jerk, t0, ego_x, ego_v, ego_a, o, lead_x, none, delay)) return 0.0;
+  if (!plain_avoids(30.0, jerk, t0, ego_x, ego_v, ego_a, o, lead_x, none, delay)) return kInf;
   double lo = 0.0, hi = 30.0;
   for (int k = 0; k < 40; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (plain_avoids(mid, jerk, t0, ego_x, ego_v, o, lead_x, none, delay) ? hi : lo) = mid;
+    (plain_avoids(mid, jerk, t0, ego_x, ego_v, ego_a, o, lead_x, none, delay) ? hi : lo) = mid;
   }
   return hi;
 }
@@ -63,7 +65,7 @@ double plain_least(double jerk, double t0, double ego_x, double ego_v, const Oth
 struct Case {
   std::string kind;
   OtherVehicle lead;
-  double t0 = 0.0, ego_x = 0.0, ego_v = 0.0, lead_x = 0.0, jerk = 0.0, delay = 0.0;
+  double t0 = 0.0, ego_x = 0.0, ego_v = 0.0, ego_a = 0.0, lead_x = 0.0, jerk = 0.0, delay = 0.0;
 };
 
 Case random_case(std::mt19937_64& rng, int index) {
@@ -119,6 +121,7 @@ Case random_case(std::mt19937_64& rng, int index) {
   const double jerks[] = {2.5, 5.0, 1e3, in(0.5, 20.0)};
   c.jerk = jerks[rng() % 4];
   c.delay = rng() % 3 == 0 ? 0.0 : in(0.0, 0.6);
+  c.ego_a = rng() % 2 == 0 ? 0.0 : in(0.0, 2.5);  // speeding up when the threat begins (drawn last: the rest as before)
   return c;
 }
 
@@ -136,8 +139,8 @@ TEST(BrakingSearch, EveryAnswerIsTheStepByStepDefinitionsToTheBit) {
     const Case c = random_case(rng, i);
     const std::string what = "case " + std::to_string(i) + " (" + c.kind + ")";
     LeadPath path(c.lead, c.t0, c.lead_x, room);
-    const double want = plain_least(c.jerk, c.t0, c.ego_x, c.ego_v, c.lead, c.lead_x, c.delay);
-    const double got = least_avoiding_decel_mps2(c.jerk, c.ego_x, c.ego_v, path, c.delay);
+    const double want = plain_least(c.jerk, c.t0, c.ego_x, c.ego_v, c.ego_a, c.lead, c.lead_x, c.delay);
+    const double got = least_avoiding_decel_mps2(c.jerk, c.ego_x, c.ego_v, c.ego_a, path, c.delay);
     ASSERT_EQ(bits(want), bits(got)) << what << ": least deceleration " << want << " against " << got;
     finite += std::isfinite(want) && want > 0.0;
     // Single trials: at the edge (the look-ahead nearest its bound), either side of it, at random.
@@ -146,14 +149,14 @@ TEST(BrakingSearch, EveryAnswerIsTheStepByStepDefinitionsToTheBit) {
       for (double f : {1.0, 1.0 - 1e-12, 1.0 + 1e-12, 1.0 - 1e-6, 1.0 + 1e-6, 0.9, 1.1}) decels.push_back(want * f);
     }
     for (double d : decels) {
-      const bool plain = plain_avoids(d, c.jerk, c.t0, c.ego_x, c.ego_v, c.lead, c.lead_x, [](double) { return kInf; }, c.delay);
-      ASSERT_EQ(plain, avoids_contact(d, c.jerk, c.ego_x, c.ego_v, path, NoSpeedLimit{}, c.delay))
+      const bool plain = plain_avoids(d, c.jerk, c.t0, c.ego_x, c.ego_v, c.ego_a, c.lead, c.lead_x, [](double) { return kInf; }, c.delay);
+      ASSERT_EQ(plain, avoids_contact(d, c.jerk, c.ego_x, c.ego_v, c.ego_a, path, NoSpeedLimit{}, c.delay))
           << what << ": braking at " << d;
     }
     // A trial under a limit that depends on the speed (as the ACC's authority does) steps plainly.
     const auto limit = [](double v) { return v < 10.0 ? 5.0 : 3.5; };
-    ASSERT_EQ(plain_avoids(kInf, c.jerk, c.t0, c.ego_x, c.ego_v, c.lead, c.lead_x, limit, c.delay),
-              avoids_contact(kInf, c.jerk, c.ego_x, c.ego_v, path, limit, c.delay))
+    ASSERT_EQ(plain_avoids(kInf, c.jerk, c.t0, c.ego_x, c.ego_v, c.ego_a, c.lead, c.lead_x, limit, c.delay),
+              avoids_contact(kInf, c.jerk, c.ego_x, c.ego_v, c.ego_a, path, limit, c.delay))
         << what << ": the speed-limited trial";
   }
   EXPECT_GT(finite, cases / 3) << "too few cases that need braking: the population tests little";
@@ -173,7 +176,7 @@ TEST(BrakingSearch, LeastDecelerationIsTheClosedFormsWithoutLatency) {
     const double stop_s = r.lead_decel > 0.0 ? r.vl / r.lead_decel : 200.0;
     lead.speed = r.lead_decel > 0.0 ? SpeedProfile({0.0, stop_s}, {r.vl, 0.0}) : SpeedProfile({0.0, 200.0}, {r.vl, r.vl});
     LeadPath path(lead, 0.0, 100.0 + r.gap, room);
-    const double need = least_avoiding_decel_mps2(1e4, 100.0, r.v, path, 0.0);
+    const double need = least_avoiding_decel_mps2(1e4, 100.0, r.v, 0.0, path, 0.0);
     const double closed = needed_deceleration_mps2(r.gap, r.v, r.vl, -r.lead_decel);
     EXPECT_NEAR(need, closed, 0.01 * closed) << "v " << r.v << ", lead " << r.vl << " braking at " << r.lead_decel << ", gap " << r.gap;
   }

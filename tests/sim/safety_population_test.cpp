@@ -9,9 +9,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
+#include <regex>
+#include <string>
+#include <vector>
 
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/random_maneuvers.h"
@@ -154,6 +159,53 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
       EXPECT_GT(inside[c], 0) << c << ": no scenario inside the authority";
     }
   }
+}
+
+// Cars nobody chose: every configuration of the EPA's 2022 test car list that pgaccs builds
+// (data/validation/epa_2022_fleet, docs/validation.md "The whole EPA list"), 1.6 to 2.9 t, in
+// the random scenarios' place (each car every class in turn). Inside the authority none may touch.
+// CI runs PGACCS_FLEET_MANEUVERS scenarios (default 684: every car through the nine classes; 76
+// under the sanitizers); the documented longer run is PGACCS_FLEET_MANEUVERS=20520 (30 rounds).
+TEST(RandomManeuvers, NoContactInsideTheAuthorityForEveryCarOfTheEpaList) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> cars;
+  for (const fs::directory_entry& e : fs::directory_iterator(repo_path("data/validation/epa_2022_fleet"))) {
+    if (e.path().extension() == ".toml") cars.push_back(e.path().string());
+  }
+  std::sort(cars.begin(), cars.end());
+  ASSERT_EQ(cars.size(), 76u);
+  const char* env = std::getenv("PGACCS_FLEET_MANEUVERS");
+  const std::uint64_t classes = random_maneuver_classes().size();
+  const std::uint64_t n = env ? std::strtoull(env, nullptr, 10) : cars.size() * classes;
+  int inside = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    // Scenario i of seed 77 with car i / 9 (mod the list) in place of its preset.
+    const std::string& car = cars[(i / classes) % cars.size()];
+    const std::string toml = std::regex_replace(random_maneuver_toml(77, i), std::regex("preset = \"[a-z0-9_]+\""),
+                                                fmt::format("file = \"{}\"", car));
+    const Scenario s = load_scenario_text(toml, "fleet.toml", repo_path("scenarios")).scenario;
+    if (!classify_threat(s).inside()) continue;
+    ++inside;
+    const Summary bare = simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary;
+    EXPECT_FALSE(bare.collision) << i << " " << car << "\n" << toml;
+  }
+  EXPECT_GT(inside, static_cast<int>(n / 2));
+}
+
+// Regression (found by the EPA list's cars in the random scenarios): the ego speeding up at
+// 1.3 m/s^2 toward a faster lead when it brakes hard. The classification's reference held its
+// speed through the delay and ramped its braking up from zero, which the car cannot do (it must
+// first stop speeding up, at the same jerk limit): it called the threat inside and the bare ACC
+// hit at 12 km/h. From the ego's acceleration it is beyond (4.45 m/s^2 needed against 3.5).
+TEST(RandomManeuvers, AnEgoSpeedingUpWhenTheLeadBrakesIsClassifiedFromItsAcceleration) {
+  const std::string car = repo_path("data/validation/epa_2022_fleet/volkswagen_id_4_awd_pro_vw316620148_0.toml");
+  const std::string toml = std::regex_replace(random_maneuver_toml(77, 4751), std::regex("preset = \"[a-z0-9_]+\""),
+                                              fmt::format("file = \"{}\"", car));
+  const Scenario s = load_scenario_text(toml, "fleet.toml", repo_path("scenarios")).scenario;
+  const KinematicThreat t = classify_threat(s);
+  EXPECT_FALSE(t.inside());
+  EXPECT_GT(t.needed_decel_mps2, 4.0);
+  EXPECT_TRUE(simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary.collision);
 }
 
 TEST(DriverOverride, TheAcceleratorOverridesTheAccAndTheAccTakesBackWhenReleased) {

@@ -367,10 +367,11 @@ TEST(TyreGrip, TheTyreForceStaysWithinTheGripAndReachesIt) {
 
 // Regression (found by `maneuvers --random` on seeds 2-5): on low grip the tyres bounded the
 // wheels' force, which also brakes the rotating parts, so the car braked at mu g / 1.1 and hit a
-// car it had the grip to stop for. Each is inside the authority and must not touch.
+// car it had the grip to stop for. Five such scenarios touched inside the authority; these two are
+// inside it still (the other three, 20419 of seed 3, 24739 of seed 4 and 24478 of seed 5, are now
+// beyond it: the ego was speeding up when the lead braked, which the classification now counts).
 TEST(TyreGrip, LowGripScenariosInsideTheAuthorityEndWithoutContact) {
-  for (const auto& [seed, index] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{
-           {2, 4426}, {3, 20419}, {4, 24739}, {5, 24478}, {5, 26125}}) {
+  for (const auto& [seed, index] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{{2, 4426}, {5, 26125}}) {
     const std::string toml = random_maneuver_toml(seed, index);
     const Scenario s = load_scenario_text(toml, "r.toml", repo_path("scenarios")).scenario;
     ASSERT_TRUE(classify_threat(s).inside()) << seed << " " << index;

@@ -71,19 +71,21 @@ struct NoSpeedLimit {
   [[nodiscard]] constexpr double operator()(double /*v_mps*/) const noexcept { return std::numeric_limits<double>::infinity(); }
 };
 
-/// Does braking at `decel_mps2` (reached at `jerk_mps3` from zero, never beyond `limit(v)`) from
+/// Does braking at `decel_mps2` (reached at `jerk_mps3`, never beyond `limit(v)`) from
 /// (ego_x_m, ego_v_mps) at the path's start keep the ego behind the lead (in lane until its exit)?
-/// For the first `delay_s` (the sensor's latency) the ego keeps its speed: it cannot answer what
-/// it has not yet been told.
+/// For the first `delay_s` (the sensor's latency) the ego holds its acceleration
+/// `ego_accel_mps2` (>= 0): it cannot answer what it has not yet been told; then its braking grows
+/// at the jerk limit from there (an ego still speeding up must first stop doing so).
 template <typename Limit>
-[[nodiscard]] bool avoids_contact(double decel_mps2, double jerk_mps3, double ego_x_m, double ego_v_mps, LeadPath& lead,
-                                  Limit limit, double delay_s) {
+[[nodiscard]] bool avoids_contact(double decel_mps2, double jerk_mps3, double ego_x_m, double ego_v_mps, double ego_accel_mps2,
+                                  LeadPath& lead, Limit limit, double delay_s) {
   constexpr double dt = kBrakingSearchDt_s;
   const double t0 = lead.t0_s();
-  double x = ego_x_m, v = ego_v_mps, t = t0, a = 0.0;
+  const double held = ego_accel_mps2 > 0.0 ? -ego_accel_mps2 : 0.0;  // the deceleration through the delay
+  double x = ego_x_m, v = ego_v_mps, t = t0, a = held;
   std::size_t look_again = 0;  // the step from which to look ahead again
   for (std::size_t k = 1; v > 0.0 && t < t0 + kBrakingSearchHorizon_s; ++k) {
-    a = t < t0 + delay_s ? 0.0 : std::min({decel_mps2, limit(v), a + jerk_mps3 * dt});
+    a = t < t0 + delay_s ? held : std::min({decel_mps2, limit(v), a + jerk_mps3 * dt});
     const double v1 = std::max(0.0, v - a * dt);
     x += 0.5 * (v + v1) * dt;
     v = v1;
@@ -102,10 +104,11 @@ template <typename Limit>
   return true;
 }
 
-/// The least constant deceleration (m/s^2, reached at `jerk_mps3`, after `delay_s`) that keeps
-/// the ego behind the lead: bisected to 30 / 2^40 m/s^2 between 0 and kBrakingSearchMax_mps2;
-/// 0 when none is needed, +infinity when kBrakingSearchMax_mps2 does not do.
-[[nodiscard]] double least_avoiding_decel_mps2(double jerk_mps3, double ego_x_m, double ego_v_mps, LeadPath& lead,
-                                               double delay_s);
+/// The least constant deceleration (m/s^2, reached at `jerk_mps3` from `ego_accel_mps2` held
+/// through `delay_s`, as avoids_contact) that keeps the ego behind the lead: bisected to
+/// 30 / 2^40 m/s^2 between 0 and kBrakingSearchMax_mps2; 0 when none is needed, +infinity when
+/// kBrakingSearchMax_mps2 does not do.
+[[nodiscard]] double least_avoiding_decel_mps2(double jerk_mps3, double ego_x_m, double ego_v_mps, double ego_accel_mps2,
+                                               LeadPath& lead, double delay_s);
 
 }  // namespace pgaccs

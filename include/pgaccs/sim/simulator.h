@@ -72,6 +72,8 @@ class Simulator {
   [[nodiscard]] const std::vector<OtherVehicleState>& traffic_states() const noexcept { return others_; }
   [[nodiscard]] const VehicleBodyState& body_state() const noexcept { return body_; }
   [[nodiscard]] const BatteryState& battery_state() const noexcept { return battery_; }
+  /// The ego's acceleration over the last step (0 before the first).
+  [[nodiscard]] double accel_mps2() const noexcept { return last_accel_mps2_; }
   /// Steps the run needs at most (for reserving the trace), at most the step limit.
   [[nodiscard]] long long expected_steps() const noexcept;
 
