@@ -189,6 +189,7 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityForEveryCarOfTheEpaList) {
     const Summary bare = simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary;
     EXPECT_FALSE(bare.collision) << i << " " << car << "\n" << toml;
   }
+  RecordProperty("inside", inside);
   EXPECT_GT(inside, static_cast<int>(n / 2));
 }
 
