@@ -5,8 +5,11 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -52,6 +55,15 @@ inline std::vector<std::string> words(const std::string& text) {
   for (std::string w; in >> w;) out.push_back(w == "''" ? std::string() : w);
   return out;
 }
+
+/// A population's size: the environment variable `name` if set (at least 1), else `fallback`.
+inline int population_size(const char* name, int fallback) {
+  const char* env = std::getenv(name);
+  return env ? std::max(1, std::atoi(env)) : fallback;
+}
+
+/// A draw from [lo, hi).
+inline double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 inline std::string repo_path(const std::string& rel) { return std::string(PGACCS_SOURCE_DIR) + "/" + rel; }
 

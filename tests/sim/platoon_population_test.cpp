@@ -24,12 +24,8 @@ using namespace pgaccs;
 
 namespace {
 
-int population(int fallback) {
-  const char* env = std::getenv("PGACCS_RANDOM_STRINGS");
-  return env ? std::max(1, std::atoi(env)) : fallback;
-}
-
-double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+int population(int fallback) { return test::population_size("PGACCS_RANDOM_STRINGS", fallback); }
+using test::uniform;
 
 TEST(PlatoonPopulation, EveryStringKeepsItsBooksAndItsOrder) {
   const Scenario base = test::shipped("platoon_dip");
