@@ -193,6 +193,62 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityForEveryCarOfTheEpaList) {
   EXPECT_GT(inside, static_cast<int>(n / 2));
 }
 
+// The suite's maneuvers with cars nobody chose: each maneuver with cars of the EPA list in turn (its
+// [expect] was written for the paper's car, so each run is classified afresh). Inside the authority
+// none may touch. CI runs PGACCS_FLEET_SUITE_CARS cars a maneuver (default 1: 64 runs); the
+// documented longer run is PGACCS_FLEET_SUITE_CARS=76 (every maneuver with every car, 4,864 runs).
+TEST(RandomManeuvers, NoContactInsideTheAuthorityInTheSuiteWithTheEpaListsCars) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> cars, maneuvers;
+  for (const fs::directory_entry& e : fs::directory_iterator(repo_path("data/validation/epa_2022_fleet"))) {
+    if (e.path().extension() == ".toml") cars.push_back(e.path().string());
+  }
+  for (const fs::directory_entry& e : fs::directory_iterator(repo_path("scenarios/maneuvers"))) {
+    if (e.path().extension() == ".toml") maneuvers.push_back(e.path().string());
+  }
+  std::sort(cars.begin(), cars.end());
+  std::sort(maneuvers.begin(), maneuvers.end());
+  const std::size_t per = static_cast<std::size_t>(test::population_size("PGACCS_FLEET_SUITE_CARS", 1));
+  int inside = 0;
+  for (std::size_t j = 0; j < maneuvers.size(); ++j) {
+    const std::string text = test::slurp(maneuvers[j]);
+    for (std::size_t r = 0; r < std::min(per, cars.size()); ++r) {
+      const std::string& car = cars[(j + r) % cars.size()];
+      const std::string toml = fmt::format("{}\n[vehicle]\nfile = \"{}\"\n", text, car);  // the suite's files have no [vehicle]
+      const Scenario s = load_scenario_text(toml, maneuvers[j], repo_path("scenarios/maneuvers")).scenario;
+      if (!classify_threat(s).inside()) continue;
+      ++inside;
+      const Summary bare = simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary;
+      EXPECT_FALSE(bare.collision) << maneuvers[j] << " with " << car;
+    }
+  }
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, static_cast<int>(maneuvers.size() * std::min(per, cars.size()) / 2));
+}
+
+// The random scenarios at the time steps a user may choose instead of 50 Hz: 0.01, 0.05 and 0.1 s
+// in turn (the classification counts one control step of delay, so a coarser step is a later
+// answer). Inside the authority none may touch. CI runs PGACCS_TIMESTEP_MANEUVERS (default 270);
+// the documented longer run is PGACCS_TIMESTEP_MANEUVERS=27000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityAtOtherTimeSteps) {
+  const int n = test::population_size("PGACCS_TIMESTEP_MANEUVERS", 270);
+  const double steps[] = {0.01, 0.05, 0.1};
+  int inside = 0;
+  for (int i = 0; i < n; ++i) {
+    const double dt = steps[(i / 9) % 3];  // each step through the nine classes in turn
+    const std::string toml = std::regex_replace(random_maneuver_toml(91, static_cast<std::uint64_t>(i)), std::regex("dt_s = 0\\.02"),
+                                                fmt::format("dt_s = {}", dt));
+    const Scenario s = load_scenario_text(toml, "dt.toml", repo_path("scenarios")).scenario;
+    ASSERT_EQ(s.dt_s, dt) << toml;
+    if (!classify_threat(s).inside()) continue;
+    ++inside;
+    const Summary bare = simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary;
+    EXPECT_FALSE(bare.collision) << i << " at dt " << dt << "\n" << toml;
+  }
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, n / 2);
+}
+
 // Regression (found by the EPA list's cars in the random scenarios): the ego speeding up at
 // 1.3 m/s^2 toward a faster lead when it brakes hard. The classification's reference held its
 // speed through the delay and ramped its braking up from zero, which the car cannot do (it must

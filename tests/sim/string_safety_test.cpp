@@ -1,14 +1,16 @@
 // Strings of safe ACCs behind a lead that brakes hard, over a seeded population (each car any of
-// the library's or the paper's, at a random time gap, on a road of random grip, at 50 Hz): each car's
-// threat is the car ahead as it drove, classified from kinematics as a lone car's would be
-// (docs/safety.md); inside the authority no car of the string may touch the one ahead.
-// CI runs PGACCS_RANDOM_BRAKING_STRINGS (default 30); the documented longer run is
-//   PGACCS_RANDOM_BRAKING_STRINGS=1000 ./build/tests/pgaccs_tests --gtest_filter='StringSafety.*'
+// the library's, the paper's or the EPA list's, at a random time gap, on a road of random grip, at
+// 50 Hz): each car's threat is the car ahead as it drove, classified from kinematics as a lone
+// car's would be (docs/safety.md); inside the authority no car of the string may touch the one
+// ahead. CI runs PGACCS_RANDOM_BRAKING_STRINGS (default 30); the documented longer run is
+//   PGACCS_RANDOM_BRAKING_STRINGS=2000 ./build/tests/pgaccs_tests --gtest_filter='StringSafety.*'
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <random>
 
@@ -47,8 +49,14 @@ Scenario as_lone_car(const Scenario& follower, const PlatoonCar& ahead, const Pl
 }
 
 TEST(StringSafety, NoFollowerInsideTheAuthorityTouchesBehindALeadThatBrakesHard) {
-  std::vector<std::string> presets{"dclass_sedan"};
-  for (const LibraryVehicle& l : library_vehicles()) presets.push_back(l.name);
+  // The cars: the library's and the paper's by name, and every car pgaccs builds from the EPA's
+  // 2022 list by file (docs/validation.md, "The whole EPA list").
+  std::vector<std::string> vehicles{"preset = \"dclass_sedan\""};
+  for (const LibraryVehicle& l : library_vehicles()) vehicles.push_back(fmt::format("preset = \"{}\"", l.name));
+  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(test::repo_path("data/validation/epa_2022_fleet"))) {
+    if (e.path().extension() == ".toml") vehicles.push_back(fmt::format("file = \"{}\"", e.path().string()));
+  }
+  std::sort(vehicles.begin() + 1, vehicles.end());
   const int n = population(30);
   int inside = 0, beyond = 0;
   for (int i = 0; i < n; ++i) {
@@ -61,15 +69,15 @@ TEST(StringSafety, NoFollowerInsideTheAuthorityTouchesBehindALeadThatBrakesHard)
     std::string drawn = fmt::format("seed {} index {}: v {:.3f} m/s braking at {:.3f} m/s^2 at {:.3f} s to {:.3f} m/s, mu {:.3f}; cars",
                                     5000 + i, i, v, decel, t0, v_end, mu);
     for (int k = 0; k < 5; ++k) {
-      const std::string& preset = presets[std::uniform_int_distribution<std::size_t>(0, presets.size() - 1)(rng)];
-      const std::string text = fmt::format("[simulation]\ndt_s = 0.02\nstop_time_s = 60\n[vehicle]\npreset = \"{}\"\n"
-                                           "[start]\nspeed_kmh = 50\n[controller]\nset_speed_kmh = 100\n", preset);
+      const std::string& vehicle = vehicles[std::uniform_int_distribution<std::size_t>(0, vehicles.size() - 1)(rng)];
+      const std::string text = fmt::format("[simulation]\ndt_s = 0.02\nstop_time_s = 60\n[vehicle]\n{}\n"
+                                           "[start]\nspeed_kmh = 50\n[controller]\nset_speed_kmh = 100\n", vehicle);
       Scenario s = load_scenario_text(text, "car.toml", test::repo_path("scenarios")).scenario;
       s.road.tyre.friction_coefficient = mu;
       const double h = uniform(rng, 1.0, 2.5);
       s.controller.acc.time_headway_s = h;
       s.controller.set_speed_mps = v + 5.0;
-      drawn += fmt::format(" {} at {:.3f} s", preset, h);
+      drawn += fmt::format(" {} at {:.3f} s;", vehicle, h);
       cars.push_back(s);
     }
     Scenario first = cars.front();
