@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -66,6 +68,21 @@ inline int population_size(const char* name, int fallback) {
 inline double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 inline std::string repo_path(const std::string& rel) { return std::string(PGACCS_SOURCE_DIR) + "/" + rel; }
+
+/// Every car file pgaccs builds from the EPA's 2022 test car list (docs/validation.md), sorted.
+inline std::vector<std::string> epa_fleet_cars() {
+  std::vector<std::string> cars;
+  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(repo_path("data/validation/epa_2022_fleet"))) {
+    if (e.path().extension() == ".toml") cars.push_back(e.path().string());
+  }
+  std::sort(cars.begin(), cars.end());
+  return cars;
+}
+
+/// A scenario's text with the car file `path` in place of its `preset` (a random maneuver's).
+inline std::string with_vehicle_file(const std::string& toml, const std::string& path) {
+  return std::regex_replace(toml, std::regex("preset = \"[a-z0-9_]+\""), "file = \"" + path + "\"");
+}
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

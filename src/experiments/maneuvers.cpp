@@ -120,11 +120,9 @@ class ThreatWatch {
     const double grip = grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, s.road.least_grade_from(ego.x_m));
     const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
     // A controller acts on what its sensor has told it: from the first control step after the event
-    // (one step), plus the measurement's age. Until then it does what it did: an ego speeding up
-    // goes on doing so, and its braking grows at the jerk limit from there (one already braking is
-    // given no credit for it: it may have been easing off).
+    // (one step), plus the measurement's age. Until then it does what it did (avoids_contact).
     const double delay = ctl.radar.latency_s + s.dt_s;
-    const double accel = std::max(0.0, sim.accel_mps2());
+    const double accel = sim.accel_mps2();
     // The lead's path on the search's grid: up to 60,000 points, its room kept by each thread from
     // one scenario to the next (a population runs thousands).
     thread_local std::vector<LeadPath::Point> room;

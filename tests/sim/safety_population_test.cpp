@@ -167,22 +167,15 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAcrossEveryClass) {
 // CI runs PGACCS_FLEET_MANEUVERS scenarios (default 684: every car through the nine classes; 76
 // under the sanitizers); the documented longer run is PGACCS_FLEET_MANEUVERS=20520 (30 rounds).
 TEST(RandomManeuvers, NoContactInsideTheAuthorityForEveryCarOfTheEpaList) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> cars;
-  for (const fs::directory_entry& e : fs::directory_iterator(repo_path("data/validation/epa_2022_fleet"))) {
-    if (e.path().extension() == ".toml") cars.push_back(e.path().string());
-  }
-  std::sort(cars.begin(), cars.end());
+  const std::vector<std::string> cars = test::epa_fleet_cars();
   ASSERT_EQ(cars.size(), 76u);
-  const char* env = std::getenv("PGACCS_FLEET_MANEUVERS");
   const std::uint64_t classes = random_maneuver_classes().size();
-  const std::uint64_t n = env ? std::strtoull(env, nullptr, 10) : cars.size() * classes;
+  const auto n = static_cast<std::uint64_t>(test::population_size("PGACCS_FLEET_MANEUVERS", static_cast<int>(cars.size() * classes)));
   int inside = 0;
   for (std::uint64_t i = 0; i < n; ++i) {
     // Scenario i of seed 77 with car i / 9 (mod the list) in place of its preset.
     const std::string& car = cars[(i / classes) % cars.size()];
-    const std::string toml = std::regex_replace(random_maneuver_toml(77, i), std::regex("preset = \"[a-z0-9_]+\""),
-                                                fmt::format("file = \"{}\"", car));
+    const std::string toml = test::with_vehicle_file(random_maneuver_toml(77, i), car);
     const Scenario s = load_scenario_text(toml, "fleet.toml", repo_path("scenarios")).scenario;
     if (!classify_threat(s).inside()) continue;
     ++inside;
@@ -199,14 +192,11 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityForEveryCarOfTheEpaList) {
 // documented longer run is PGACCS_FLEET_SUITE_CARS=76 (every maneuver with every car, 4,864 runs).
 TEST(RandomManeuvers, NoContactInsideTheAuthorityInTheSuiteWithTheEpaListsCars) {
   namespace fs = std::filesystem;
-  std::vector<std::string> cars, maneuvers;
-  for (const fs::directory_entry& e : fs::directory_iterator(repo_path("data/validation/epa_2022_fleet"))) {
-    if (e.path().extension() == ".toml") cars.push_back(e.path().string());
-  }
+  const std::vector<std::string> cars = test::epa_fleet_cars();
+  std::vector<std::string> maneuvers;
   for (const fs::directory_entry& e : fs::directory_iterator(repo_path("scenarios/maneuvers"))) {
     if (e.path().extension() == ".toml") maneuvers.push_back(e.path().string());
   }
-  std::sort(cars.begin(), cars.end());
   std::sort(maneuvers.begin(), maneuvers.end());
   const std::size_t per = static_cast<std::size_t>(test::population_size("PGACCS_FLEET_SUITE_CARS", 1));
   int inside = 0;
@@ -256,12 +246,11 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAtOtherTimeSteps) {
 // hit at 12 km/h. From the ego's acceleration it is beyond (4.45 m/s^2 needed against 3.5).
 TEST(RandomManeuvers, AnEgoSpeedingUpWhenTheLeadBrakesIsClassifiedFromItsAcceleration) {
   const std::string car = repo_path("data/validation/epa_2022_fleet/volkswagen_id_4_awd_pro_vw316620148_0.toml");
-  const std::string toml = std::regex_replace(random_maneuver_toml(77, 4751), std::regex("preset = \"[a-z0-9_]+\""),
-                                              fmt::format("file = \"{}\"", car));
+  const std::string toml = test::with_vehicle_file(random_maneuver_toml(77, 4751), car);
   const Scenario s = load_scenario_text(toml, "fleet.toml", repo_path("scenarios")).scenario;
   const KinematicThreat t = classify_threat(s);
   EXPECT_FALSE(t.inside());
-  EXPECT_GT(t.needed_decel_mps2, 4.0);
+  EXPECT_GT(t.needed_decel_mps2, t.authority_decel_mps2);
   EXPECT_TRUE(simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary.collision);
 }
 

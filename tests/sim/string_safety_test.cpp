@@ -53,10 +53,7 @@ TEST(StringSafety, NoFollowerInsideTheAuthorityTouchesBehindALeadThatBrakesHard)
   // 2022 list by file (docs/validation.md, "The whole EPA list").
   std::vector<std::string> vehicles{"preset = \"dclass_sedan\""};
   for (const LibraryVehicle& l : library_vehicles()) vehicles.push_back(fmt::format("preset = \"{}\"", l.name));
-  for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(test::repo_path("data/validation/epa_2022_fleet"))) {
-    if (e.path().extension() == ".toml") vehicles.push_back(fmt::format("file = \"{}\"", e.path().string()));
-  }
-  std::sort(vehicles.begin() + 1, vehicles.end());
+  for (const std::string& car : test::epa_fleet_cars()) vehicles.push_back(fmt::format("file = \"{}\"", car));
   const int n = population(30);
   int inside = 0, beyond = 0;
   for (int i = 0; i < n; ++i) {

@@ -73,9 +73,10 @@ struct NoSpeedLimit {
 
 /// Does braking at `decel_mps2` (reached at `jerk_mps3`, never beyond `limit(v)`) from
 /// (ego_x_m, ego_v_mps) at the path's start keep the ego behind the lead (in lane until its exit)?
-/// For the first `delay_s` (the sensor's latency) the ego holds its acceleration
-/// `ego_accel_mps2` (>= 0): it cannot answer what it has not yet been told; then its braking grows
-/// at the jerk limit from there (an ego still speeding up must first stop doing so).
+/// For the first `delay_s` (the sensor's latency) the ego holds its acceleration `ego_accel_mps2`:
+/// it cannot answer what it has not yet been told; then its braking grows at the jerk limit from
+/// there (an ego still speeding up must first stop doing so). An ego already braking is given no
+/// credit for it (it may have been easing off): it holds its speed.
 template <typename Limit>
 [[nodiscard]] bool avoids_contact(double decel_mps2, double jerk_mps3, double ego_x_m, double ego_v_mps, double ego_accel_mps2,
                                   LeadPath& lead, Limit limit, double delay_s) {
