@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <regex>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/random_maneuvers.h"
 #include "pgaccs/io/scenario_file.h"
+#include "pgaccs/plant/tyre.h"
 #include "pgaccs/units.h"
 #include "test_util.h"
 
@@ -237,6 +239,51 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityAtOtherTimeSteps) {
   }
   RecordProperty("inside", inside);
   EXPECT_GT(inside, n / 2);
+}
+
+// The random scenarios with the system the project is named for: pulse-and-glide as the cruise
+// and PnG behind a steady lead ([controller.follow_pulse_glide]), a pulse of 0.3-1.5 m/s^2, a
+// glide of -0.2 to 0 m/s^2 and a band of 2-8 km/h. The threat may come in any phase, a pulse
+// included. Inside the authority the bare system must not touch; beyond it, where it does, a
+// warning must come and the layers must lower the impact (the judgement of `maneuvers --random`).
+// CI runs PGACCS_PNG_MANEUVERS (default 270); the documented longer run is
+// PGACCS_PNG_MANEUVERS=27000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityWithPulseAndGlide) {
+  const int n = test::population_size("PGACCS_PNG_MANEUVERS", 270);
+  std::mt19937_64 rng(4242);
+  int inside = 0, pulsed = 0, beyond_contacts = 0, grip_limited = 0;
+  for (int i = 0; i < n; ++i) {
+    std::string toml = std::regex_replace(random_maneuver_toml(23, static_cast<std::uint64_t>(i)), std::regex("\\[controller\\]\n"),
+                                          "[controller]\ncruise = \"png\"\n");
+    toml += fmt::format("\n[controller.pulse_glide]\npulse_accel_mps2 = {:.3f}\nglide_accel_mps2 = {:.3f}\nband_kmh = {:.2f}\n"
+                        "[controller.follow_pulse_glide]\nenabled = true\n",
+                        test::uniform(rng, 0.3, 1.5), test::uniform(rng, -0.2, 0.0), test::uniform(rng, 2.0, 8.0));
+    const Scenario s = load_scenario_text(toml, "png.toml", repo_path("scenarios")).scenario;
+    ASSERT_EQ(s.controller.cruise, CruiseMode::PulseAndGlide) << toml;
+    KinematicThreat threat;
+    const VariantOutcome bare = run_bare_classified(s, threat);
+    if (threat.inside()) {
+      ++inside;
+      EXPECT_FALSE(bare.contact) << i << " inside, impact " << mps_to_kmh(bare.impact_speed_mps) << " km/h\n" << toml;
+      pulsed += simulate(with_safety_layers(s, false, false, false), RunOptions::summary_only()).summary.pulses > 0;
+    } else if (bare.contact) {
+      ++beyond_contacts;
+      const VariantOutcome all = run_variant(s, true, true, true);
+      EXPECT_TRUE(all.warned) << i << " beyond, a contact without a warning\n" << toml;
+      // The layers cannot brake harder than the tyres: where the bare system already braked at
+      // their grip (the low-grip misses of docs/safety.md), the impact cannot fall.
+      const double grip = grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, s.road.least_grade_from(0.0));
+      if (all.contact && bare.peak_decel_mps2 < 0.98 * grip) {
+        EXPECT_LT(all.impact_speed_mps, bare.impact_speed_mps - 1e-9) << i << "\n" << toml;
+      }
+      grip_limited += all.contact && bare.peak_decel_mps2 >= 0.98 * grip;
+    }
+  }
+  RecordProperty("inside", inside);
+  RecordProperty("beyond_contacts", beyond_contacts);
+  RecordProperty("grip_limited", grip_limited);
+  EXPECT_GT(inside, n / 2);
+  EXPECT_GT(pulsed, inside / 3) << "the population must pulse and glide, not only follow";
 }
 
 // Regression (found by the EPA list's cars in the random scenarios): the ego speeding up at
