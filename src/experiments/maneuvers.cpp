@@ -79,6 +79,10 @@ void judge(ManeuverResult& r) {
 
 // The threats a bare-ACC run meets, and the worst of them (KinematicThreat): each vehicle is
 // considered when it becomes the one the sensor sees, or brakes harder than when last considered.
+// The system has no authority while it is not engaged (before `engage_time_s`, or without a set
+// speed): a threat met then is considered when the system is handed the car, as the car and the
+// vehicle ahead (seen or hidden) are then, and a contact before that is beyond any authority of
+// the system.
 class ThreatWatch {
  public:
   explicit ThreatWatch(const Scenario& s)
@@ -88,22 +92,42 @@ class ThreatWatch {
   void observe(const Simulator& sim) {
     const ControllerParams& ctl = s_.controller;
     const double t = sim.time_s();
+    const bool engaged = sim.system_engaged();
+    if (!sim.collided()) engaged_before_contact_ = engaged;
+    // Handed the car, the system is handed the vehicle ahead as it is, seen or hidden.
+    const int handed = engaged && !was_engaged_ ? nearest_ahead(sim.traffic_states(), sim.body_state().x_m) : -1;
+    was_engaged_ = engaged;
     const RadarTarget seen_now = detect_lead(ctl.radar, t, sim.body_state().x_m, sim.body_state().v_mps, s_.traffic,
                                              sim.traffic_states());
     for (std::size_t i = 0; i < s_.traffic.size(); ++i) {
       const OtherVehicleState& o = sim.traffic_states()[i];
-      const bool nearest = seen_now.detected && seen_now.index == static_cast<int>(i);
+      const bool nearest = engaged && seen_now.detected && seen_now.index == static_cast<int>(i);
       const double a = o.in_lane ? o.accel_mps2 : 0.0;
       // A new threat from here: the vehicle becomes the one the sensor sees (first seen, revealed
       // by a cut-out or by the car in front of it leaving), or the one seen brakes harder than
       // when it was last considered.
-      if (nearest && (!was_nearest_[i] || a < std::min(accel_at_threat_[i], 0.0) - 0.3)) {
+      if ((nearest && (!was_nearest_[i] || a < std::min(accel_at_threat_[i], 0.0) - 0.3)) || handed == static_cast<int>(i)) {
         accel_at_threat_[i] = a;
         consider(sim, i, t);
       }
       if (!nearest || a > accel_at_threat_[i]) accel_at_threat_[i] = std::min(a, 0.0);
       was_nearest_[i] = nearest;
     }
+  }
+  /// After the run: a contact the system was not engaged for is beyond its authority, whatever
+  /// the threats it was handed.
+  void finish(const Simulator& sim) {
+    if (!sim.collided() || engaged_before_contact_) return;
+    const VehicleBodyState& ego = sim.body_state();
+    const AuthorityLimits lim = acc_limits_at(s_.controller.acc_authority, ego.v_mps);
+    const double authority = s_.controller.acc_authority.iso15622 ? -lim.accel_min_mps2 : -s_.controller.pi.decel_max_mps2;
+    // The vehicle hit: the ego stops at its bumper.
+    std::size_t hit = 0;
+    for (std::size_t i = 0; i < s_.traffic.size(); ++i) {
+      const auto& o = sim.traffic_states();
+      if (o[i].in_lane && std::abs(o[i].x_m - ego.x_m) < std::abs(o[hit].x_m - ego.x_m)) hit = i;
+    }
+    worst_ = {true, s_.traffic[hit].name, sim.summary().collision_time_s, ego.v_mps, 0.0, kInf, authority, false};
   }
   [[nodiscard]] const KinematicThreat& worst() const noexcept { return worst_; }
 
@@ -144,6 +168,8 @@ class ThreatWatch {
   const Scenario& s_;
   std::vector<bool> was_nearest_;
   std::vector<double> accel_at_threat_;  // the vehicle's acceleration when last considered
+  bool was_engaged_ = true;  // at the start the car is not handed over: a run starts engaged or not
+  bool engaged_before_contact_ = true;   // the system's state before the step of any contact
   KinematicThreat worst_;
 };
 
@@ -179,6 +205,7 @@ VariantOutcome run_with(const Scenario& s, bool warning, bool driver, bool aeb, 
     first = false;
   }
   if (jerk) *jerk = j;
+  if (threat) threat->finish(sim);
   const int lead = nearest_ahead(sim.traffic_states(), sim.body_state().x_m);
   const double gap = lead >= 0 ? sim.traffic_states()[static_cast<std::size_t>(lead)].x_m - sim.body_state().x_m : kNaN;
   return outcome_of(sim.summary(), sim.body_state().v_mps, gap);
@@ -212,6 +239,7 @@ KinematicThreat classify_threat(const Scenario& s) {
     watch.observe(sim);
     (void)sim.step();
   }
+  watch.finish(sim);
   return watch.worst();
 }
 

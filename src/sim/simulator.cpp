@@ -155,6 +155,16 @@ bool Simulator::done() const noexcept {
   return ended_ || stop_reached(t_s_, stop_time_s_, body_.x_m, scenario_.stop.distance_m, totals_.steps, scenario_.max_steps);
 }
 
+__attribute__((always_inline)) inline bool Simulator::engaged_with(double set_speed_mps) const noexcept {
+  return !taken_over_ && !crashed_ && t_s_ >= scenario_.controller.engage_time_s - 1e-12 && std::isfinite(set_speed_mps);
+}
+
+bool Simulator::system_engaged() const noexcept {
+  const ControllerParams& ctl = scenario_.controller;
+  // On a drive cycle the set speed is the cycle's, always a number.
+  return engaged_with(scenario_.cycle || ctl.set_speed_schedule.empty() ? ctl.set_speed_mps : ctl.set_speed_schedule.at(t_s_));
+}
+
 double Simulator::step_length() const noexcept {
   const Scenario& s = scenario_;
   // Shortened so that the run ends exactly at its stop time or distance.
@@ -448,7 +458,7 @@ __attribute__((flatten)) void Simulator::advance_impl() noexcept {
     cycle_ref = s.cycle->profile.at(t_s_, dt, cycle_cursor_);
     set_speed = cycle_ref.v_mps;
   }
-  const bool engaged = !taken_over_ && !crashed_ && t_s_ >= ctl.engage_time_s - 1e-12 && std::isfinite(set_speed);
+  const bool engaged = engaged_with(set_speed);
   if (engaged) off_speed_mps_ = v0;  // what a driver would hold if the set speed went away
 
   const RoadLoad load = road_load(body, v0, grade);

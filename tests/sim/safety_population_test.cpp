@@ -286,6 +286,96 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityWithPulseAndGlide) {
   EXPECT_GT(pulsed, inside / 3) << "the population must pulse and glide, not only follow";
 }
 
+// The random scenarios on a road of hills: the grade changes every 50-400 m, each grade drawn in
+// -8..8 % (the `grade` class holds one grade for the whole road), so a threat may begin on a crest
+// with the steepest downhill ahead. Inside the authority none may touch. CI runs
+// PGACCS_HILL_MANEUVERS (default 270); the documented longer run is PGACCS_HILL_MANEUVERS=24000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityOnHills) {
+  const int n = test::population_size("PGACCS_HILL_MANEUVERS", 270);
+  const std::vector<std::string> classes{"gentle", "hard_brake", "cut_in", "cut_out", "stop_and_go", "dropout", "low_mu", "latency_noise"};
+  std::mt19937_64 rng(9);
+  int inside = 0;
+  for (int i = 0; i < n; ++i) {
+    std::string toml = random_maneuver_toml(31, static_cast<std::uint64_t>(i), classes);
+    std::string grades = "[";
+    for (double x = 0.0; x < 3000.0; x += test::uniform(rng, 50.0, 400.0)) grades += fmt::format("[{:.1f}, {:.4f}], ", x, test::uniform(rng, -0.08, 0.08));
+    grades += "[100000.0, 0.0]]";
+    if (toml.find("[road]\n") != std::string::npos) {
+      toml = std::regex_replace(toml, std::regex("\\[road\\]\n"), "[road]\ngrade_profile = " + grades + "\n");
+    } else {
+      toml += "\n[road]\ngrade_profile = " + grades + "\n";
+    }
+    const Scenario s = load_scenario_text(toml, "hills.toml", repo_path("scenarios")).scenario;
+    KinematicThreat threat;
+    const VariantOutcome bare = run_bare_classified(s, threat);
+    if (!threat.inside()) continue;
+    ++inside;
+    EXPECT_FALSE(bare.contact) << i << " inside, impact " << mps_to_kmh(bare.impact_speed_mps) << " km/h\n" << toml;
+  }
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, n / 2);
+}
+
+// The random scenarios with a system that is not engaged all along: in half of them it engages at
+// 0-8 s (the car coasting until then), in the other half the set speed goes away for 0.5-5 s from
+// 0.1-6 s (`"none"` in set_speed_profile_kmh) and comes back. A threat met while the system is off
+// is its as the car is handed back (classify_threat); inside the authority none may touch. CI runs
+// PGACCS_ENGAGE_MANEUVERS (default 270); the documented longer run is
+// PGACCS_ENGAGE_MANEUVERS=27000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityWhenTheSystemEngagesLateOrIsOffAWhile) {
+  const int n = test::population_size("PGACCS_ENGAGE_MANEUVERS", 270);
+  std::mt19937_64 rng(4343);
+  int inside = 0, handed_over = 0;
+  for (int i = 0; i < n; ++i) {
+    std::string toml = random_maneuver_toml(41, static_cast<std::uint64_t>(i));
+    if (i % 2 == 0) {
+      toml = std::regex_replace(toml, std::regex("\\[controller\\]\n"),
+                                fmt::format("[controller]\nengage_time_s = {:.3f}\n", test::uniform(rng, 0.0, 8.0)));
+    } else {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_search(toml, m, std::regex("set_speed_kmh = ([0-9.]+)")));
+      const std::string v = m[1];
+      const double off = test::uniform(rng, 0.1, 6.0), on = off + test::uniform(rng, 0.5, 5.0);
+      toml = std::regex_replace(toml, std::regex("set_speed_kmh = [0-9.]+"),
+                                fmt::format("set_speed_profile_kmh = [[0, {}], [{:.3f}, \"none\"], [{:.3f}, {}]]", v, off, on, v));
+    }
+    const Scenario s = load_scenario_text(toml, "engage.toml", repo_path("scenarios")).scenario;
+    KinematicThreat threat;
+    const VariantOutcome bare = run_bare_classified(s, threat);
+    if (!threat.inside()) continue;
+    ++inside;
+    handed_over += threat.any && threat.start_time_s > 0.0;
+    EXPECT_FALSE(bare.contact) << i << " inside, impact " << mps_to_kmh(bare.impact_speed_mps) << " km/h\n" << toml;
+  }
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, n / 2);
+  EXPECT_GT(handed_over, 0);
+}
+
+// Regressions (found by the population above): a system that engages late was judged as if it had
+// had the car all along. Scenario 1 of seed 41 coasts into a lead that braked to a stop at 6.8 s,
+// before the system engages at 7.3 s; scenario 923 engages while the lead is hidden from the radar,
+// 0.5 s before it stops 14 m ahead. Both were "inside" and touched; a contact before engagement is
+// beyond any authority of the system, and a threat met while it is off is its as it is handed the
+// car (with the vehicle ahead, seen or not).
+TEST(RandomManeuvers, ASystemEngagedLateIsJudgedFromWhenItIsHandedTheCar) {
+  const std::string coasted =
+      std::regex_replace(random_maneuver_toml(41, 1), std::regex("\\[controller\\]\n"), "[controller]\nengage_time_s = 7.341\n");
+  const Scenario a = load_scenario_text(coasted, "late.toml", repo_path("scenarios")).scenario;
+  KinematicThreat ta;
+  EXPECT_TRUE(run_bare_classified(a, ta).contact);
+  EXPECT_FALSE(ta.inside());
+  EXPECT_TRUE(std::isinf(ta.needed_decel_mps2));
+  EXPECT_FALSE(classify_threat(a).inside());  // the classification alone says the same
+  const std::string hidden =
+      std::regex_replace(random_maneuver_toml(41, 923), std::regex("\\[controller\\]\n"), "[controller]\nengage_time_s = 5.999\n");
+  const Scenario b = load_scenario_text(hidden, "late.toml", repo_path("scenarios")).scenario;
+  KinematicThreat tb;
+  EXPECT_TRUE(run_bare_classified(b, tb).contact);
+  EXPECT_FALSE(tb.inside());
+  EXPECT_NEAR(tb.start_time_s, 6.0, 0.011);  // at the hand-over, the lead hidden
+}
+
 // Regression (found by the EPA list's cars in the random scenarios): the ego speeding up at
 // 1.3 m/s^2 toward a faster lead when it brakes hard. The classification's reference held its
 // speed through the delay and ramped its braking up from zero, which the car cannot do (it must

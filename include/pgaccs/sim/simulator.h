@@ -74,12 +74,16 @@ class Simulator {
   [[nodiscard]] const BatteryState& battery_state() const noexcept { return battery_; }
   /// The ego's acceleration over the last step (0 before the first).
   [[nodiscard]] double accel_mps2() const noexcept { return last_accel_mps2_; }
+  /// Whether the system drives the next step: from `engage_time_s` on, with a set speed, and not
+  /// taken over by the driver or the AEB (until then the car coasts or the driver model drives it).
+  [[nodiscard]] bool system_engaged() const noexcept;
   /// Steps the run needs at most (for reserving the trace), at most the step limit.
   [[nodiscard]] long long expected_steps() const noexcept;
 
  private:
   friend class BatchSimulator;  // moves a car's state in and out of its lane
   friend struct PlatoonFeed;    // feeds a string's car the record of the car ahead as it is driven
+  [[nodiscard]] bool engaged_with(double set_speed_mps) const noexcept;
   // What the controllers ask for in a step.
   struct Command {
     ActiveMode mode = ActiveMode::ConstantSpeed;
