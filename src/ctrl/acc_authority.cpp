@@ -12,6 +12,16 @@ AuthorityLimits acc_limits_at(const AccAuthorityParams& p, double speed_mps) noe
           lerp(p.jerk_max_low_mps3, p.jerk_max_high_mps3)};
 }
 
+void fit_to_brakes(AccAuthorityParams& authority, AccParams& acc, double brake_decel_mps2) noexcept {
+  const double design = std::max(authority.decel_max_low_mps2, authority.decel_max_high_mps2);
+  if (!(brake_decel_mps2 < design)) return;
+  const double share = std::max(brake_decel_mps2, 0.0) / design;
+  authority.decel_max_low_mps2 = std::min(authority.decel_max_low_mps2, brake_decel_mps2);
+  authority.decel_max_high_mps2 = std::min(authority.decel_max_high_mps2, brake_decel_mps2);
+  acc.comfort_decel_mps2 *= share;
+  acc.final_stop_decel_mps2 = std::min(acc.final_stop_decel_mps2, brake_decel_mps2);
+}
+
 double comfort_stop_decel_mps2(double jerk_max_mps3, double speed_mps) noexcept {
   return std::sqrt(2.0 * jerk_max_mps3 * std::max(speed_mps, 0.0));
 }

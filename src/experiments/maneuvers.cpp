@@ -11,6 +11,7 @@
 #include "pgaccs/experiments/braking_search.h"
 #include "pgaccs/io/output.h"
 #include "pgaccs/opt/search_space.h"
+#include "pgaccs/plant/brake.h"
 #include "pgaccs/units.h"
 
 namespace pgaccs {
@@ -134,15 +135,23 @@ class ThreatWatch {
  private:
   void consider(const Simulator& sim, std::size_t i, double t) {
     const Scenario& s = s_;
-    const ControllerParams& ctl = s.controller;
+    const ControllerParams& ctl = sim.scenario().controller;  // the ACC as fitted to its car (fit_to_brakes)
     const VehicleBodyState& ego = sim.body_state();
     const OtherVehicleState& o = sim.traffic_states()[i];
     const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
     const double jerk = ctl.acc_authority.iso15622 ? lim.jerk_max_mps3 : 1e3;
     // What the tyres can give on this road bounds any authority: mu g on the flat, less on the
     // steepest downhill ahead (the rolling and air resistance that add to it are not counted).
-    const double grip = grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, s.road.least_grade_from(ego.x_m));
-    const double authority = std::min(grip, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
+    // And so do the car's own brakes: at least what the friction brakes give alone on that downhill
+    // (regen and the rolling and air resistance add to it); a car whose brakes cannot reach the
+    // ACC's authority is not given it.
+    const VehicleBodyParams& body = s.vehicle.body;
+    const double least_grade = s.road.least_grade_from(ego.x_m);
+    const double grip = grip_decel_mps2(s.road.tyre, body.gravity_mps2, least_grade);
+    const double friction = (hydraulic_force_max_N(s.vehicle.brakes, body.wheel_radius_m) +
+                             body.mass_kg * body.gravity_mps2 * std::sin(std::atan(least_grade))) / body.equivalent_mass_kg();
+    const double car = std::min(grip, friction);
+    const double authority = std::min(car, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
     // A controller acts on what its sensor has told it: from the first control step after the event
     // (one step), plus the measurement's age. Until then it does what it did (avoids_contact).
     const double delay = ctl.radar.latency_s + s.dt_s;
@@ -155,7 +164,7 @@ class ThreatWatch {
     // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
     // grip) applied from the threat's start plus the sensor's latency avoids contact.
     const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, accel, path, [&](double v) {
-      return std::min(grip, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
+      return std::min(car, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
                                                        : -ctl.pi.decel_max_mps2);
     }, delay);
     // The worst threat: beyond before inside, then the one furthest beyond (or least inside).

@@ -470,6 +470,15 @@ void finalize_vehicle(VehicleDraft& d, std::vector<std::string>* warnings) {
             v.name, soc, p_pack / 1e3, p_peak / 1e3));
       }
     }
+    // Can the friction brakes reach the ACC's largest deceleration (ISO 15622's 5 m/s^2) for this mass?
+    const double brake_decel = hydraulic_force_max_N(v.brakes, v.body.wheel_radius_m) / v.body.equivalent_mass_kg();
+    if (brake_decel < AccAuthorityParams{}.decel_max_low_mps2) {
+      warnings->push_back(fmt::format(
+          "vehicle '{}': the friction brakes give at most {:.2f} m/s^2 at {:.0f} kg (pressure_max_MPa x "
+          "torque_per_pressure_NmpMPa / wheel_radius_m over the equivalent mass); the ACC is held within them "
+          "(docs/safety.md, \"Brakes\")",
+          v.name, brake_decel, v.body.mass_kg));
+    }
   }
 }
 

@@ -93,6 +93,10 @@ Simulator::Simulator(Scenario scenario) : scenario_(std::move(scenario)) {
   build_spin_losses(motor);
   const RoadLoadParams& rl = scenario_.vehicle.body.road_load;
   motor.spin_drag_in_road_load = rl.model == RoadLoadModel::Coastdown && rl.includes_drive_unit_drag;
+  // The ACC knows what its car's friction brakes give (regen and the road load add to it).
+  const VehicleBodyParams& body = scenario_.vehicle.body;
+  fit_to_brakes(scenario_.controller.acc_authority, scenario_.controller.acc,
+                hydraulic_force_max_N(scenario_.vehicle.brakes, body.wheel_radius_m) / body.equivalent_mass_kg());
   stop_time_s_ = scenario_.stop.time_s;
   if (scenario_.cycle && !std::isfinite(stop_time_s_)) stop_time_s_ = scenario_.cycle->duration_s();
   max_motor_loss_W_ = 0.0;
@@ -379,7 +383,7 @@ __attribute__((always_inline)) inline Simulator::Actuation Simulator::actuate(do
     if (!veh.motor.inverter_on_at_zero_torque) a.torque_Nm = spin_drag_torque_Nm(veh.motor, w0);
   } else {
     // Hold: enough friction to hold the car; the body step applies only what is needed.
-    a.hydraulic_N = veh.brakes.pressure_max_MPa * veh.brakes.torque_per_pressure_NmpMPa / body.wheel_radius_m;
+    a.hydraulic_N = hydraulic_force_max_N(veh.brakes, body.wheel_radius_m);
   }
   a.wheel_N = wheel_torque_Nm(veh.gearbox, a.gear, a.torque_Nm) / body.wheel_radius_m;
   // Downhill beyond the motor's top speed in this gear: the friction brake holds it there.

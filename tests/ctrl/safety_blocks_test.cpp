@@ -115,6 +115,31 @@ TEST(AccAuthority, Iso15622LimitsBySpeed) {
   EXPECT_DOUBLE_EQ(mid.jerk_max_mps3, 3.75);
 }
 
+TEST(AccAuthority, FittedToBrakesThatCannotReachItTheAccPlansWithinThem) {
+  // Brakes that reach the authority's largest deceleration change nothing, to the bit.
+  AccAuthorityParams strong;
+  AccParams acc_strong;
+  fit_to_brakes(strong, acc_strong, 5.0);
+  EXPECT_EQ(strong.decel_max_low_mps2, AccAuthorityParams{}.decel_max_low_mps2);
+  EXPECT_EQ(acc_strong.comfort_decel_mps2, AccParams{}.comfort_decel_mps2);
+  // Brakes that give 0.7 m/s^2: the authority capped there at every speed, the approach planned
+  // at the share a_c has of the low-speed authority (2 of 5), the final stop within them.
+  AccAuthorityParams weak;
+  AccParams acc;
+  fit_to_brakes(weak, acc, 0.7);
+  EXPECT_DOUBLE_EQ(acc_limits_at(weak, 0.0).accel_min_mps2, -0.7);
+  EXPECT_DOUBLE_EQ(acc_limits_at(weak, 30.0).accel_min_mps2, -0.7);
+  EXPECT_DOUBLE_EQ(acc.comfort_decel_mps2, 2.0 * 0.7 / 5.0);
+  EXPECT_DOUBLE_EQ(acc.final_stop_decel_mps2, 0.5);
+  // Between the two authority figures only the low-speed one is capped.
+  AccAuthorityParams mid;
+  AccParams acc_mid;
+  fit_to_brakes(mid, acc_mid, 4.0);
+  EXPECT_DOUBLE_EQ(mid.decel_max_low_mps2, 4.0);
+  EXPECT_DOUBLE_EQ(mid.decel_max_high_mps2, 3.5);
+  EXPECT_DOUBLE_EQ(acc_mid.comfort_decel_mps2, 1.6);
+}
+
 TEST(AccAuthority, DecelerationGrowsAtMostAtTheJerkLimit) {
   const AuthorityLimits l{-3.5, 2.0, 2.5};
   double a = 0.5;

@@ -5,6 +5,8 @@
 
 #include "pgaccs/io/output.h"
 #include "pgaccs/io/scenario_file.h"
+#include "pgaccs/plant/brake.h"
+#include "pgaccs/sim/simulator.h"
 #include "test_util.h"
 
 using namespace pgaccs;
@@ -70,4 +72,19 @@ TEST(ScenarioFile, ShippedVehicleFileIsTheBuiltInDefault) {
   b.vehicle = v;
   EXPECT_EQ(summary_json(simulate(a, RunOptions::summary_only()).summary).dump(),
             summary_json(simulate(b, RunOptions::summary_only()).summary).dump());
+}
+
+TEST(ScenarioFile, BrakesThatCannotReachTheAccsAuthorityAreWarnedOf) {
+  // The paper's car at 20 t: 12 MPa x 1500 N m/MPa / 0.33 m = 54.5 kN over 1.1 x 20 t = 2.48 m/s^2.
+  const LoadedScenario heavy =
+      load_scenario_text("[simulation]\nstop_time_s = 1\n[vehicle]\nmass_kg = 20000\n", "heavy.toml", test::repo_path("scenarios"));
+  ASSERT_EQ(heavy.warnings.size(), 1u);
+  EXPECT_NE(heavy.warnings[0].find("the friction brakes give at most 2.48 m/s^2 at 20000 kg"), std::string::npos) << heavy.warnings[0];
+  // The ACC is held within them (fit_to_brakes), in the simulator that runs the car.
+  const Simulator sim(heavy.scenario);
+  EXPECT_NEAR(sim.scenario().controller.acc_authority.decel_max_low_mps2,
+              hydraulic_force_max_N(heavy.scenario.vehicle.brakes, 0.33) / heavy.scenario.vehicle.body.equivalent_mass_kg(), 1e-12);
+  const LoadedScenario car = load_scenario_text("[simulation]\nstop_time_s = 1\n", "car.toml", test::repo_path("scenarios"));
+  EXPECT_TRUE(car.warnings.empty());
+  EXPECT_EQ(Simulator(car.scenario).scenario().controller.acc_authority.decel_max_low_mps2, 5.0);
 }

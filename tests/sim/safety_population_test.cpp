@@ -22,6 +22,7 @@
 #include "pgaccs/experiments/maneuvers.h"
 #include "pgaccs/experiments/random_maneuvers.h"
 #include "pgaccs/io/scenario_file.h"
+#include "pgaccs/plant/brake.h"
 #include "pgaccs/plant/tyre.h"
 #include "pgaccs/units.h"
 #include "test_util.h"
@@ -314,6 +315,37 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityOnHills) {
   }
   RecordProperty("inside", inside);
   EXPECT_GT(inside, n / 2);
+}
+
+// The random scenarios with cars whose brakes were not sized by a manufacturer: the mass 1-4 times
+// the preset's (a loaded van, a towing car) and the friction brakes giving 2-8 m/s^2 alone at that
+// mass (the library's give 16-35). The ACC is fitted to its car's brakes (fit_to_brakes) and the
+// classification bounds the reference by them. Inside the authority none may touch. CI runs
+// PGACCS_BRAKE_MANEUVERS (default 270); the documented longer run is PGACCS_BRAKE_MANEUVERS=27000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityWithHeavyCarsAndWeakBrakes) {
+  const int n = test::population_size("PGACCS_BRAKE_MANEUVERS", 270);
+  std::mt19937_64 rng(6161);
+  int inside = 0, fitted = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string toml = random_maneuver_toml(61, static_cast<std::uint64_t>(i));
+    Scenario s = load_scenario_text(toml, "brakes.toml", repo_path("scenarios")).scenario;
+    VehicleBodyParams& body = s.vehicle.body;
+    body.mass_kg *= test::uniform(rng, 1.0, 4.0);
+    const double brake_decel = test::uniform(rng, 2.0, 8.0);
+    s.vehicle.brakes.pressure_max_MPa = brake_decel * body.equivalent_mass_kg() * body.wheel_radius_m / s.vehicle.brakes.torque_per_pressure_NmpMPa;
+    ASSERT_NEAR(hydraulic_force_max_N(s.vehicle.brakes, body.wheel_radius_m) / body.equivalent_mass_kg(), brake_decel, 1e-9);
+    const std::string drawn = fmt::format("{} with mass {:.0f} kg, brakes {:.3f} m/s^2 ({:.4f} MPa)\n{}", i, body.mass_kg, brake_decel,
+                                          s.vehicle.brakes.pressure_max_MPa, toml);
+    fitted += brake_decel < s.controller.acc_authority.decel_max_low_mps2;
+    KinematicThreat threat;
+    const VariantOutcome bare = run_bare_classified(s, threat);
+    if (!threat.inside()) continue;
+    ++inside;
+    EXPECT_FALSE(bare.contact) << "inside, impact " << mps_to_kmh(bare.impact_speed_mps) << " km/h: " << drawn;
+  }
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, n / 2);
+  EXPECT_GT(fitted, n / 3);
 }
 
 // The random scenarios with a system that is not engaged all along: in half of them it engages at

@@ -7,6 +7,8 @@
 /// 5 m/s^3 low and 2.5 m/s^3 high. We apply them to the instantaneous command, which is stricter.
 /// Cruise control and pulse-and-glide keep the paper's +-2 m/s^2 (the speed PI's limits).
 
+#include "pgaccs/ctrl/acc.h"
+
 namespace pgaccs {
 
 struct AccAuthorityParams {
@@ -39,6 +41,14 @@ struct AuthorityLimits {
 /// standstill).
 [[nodiscard]] AuthorityLimits with_comfort_stop(const AccAuthorityParams& p, AuthorityLimits l,
                                                 double speed_mps) noexcept;
+
+/// The ACC fitted to its car's brakes, which give at most `brake_decel_mps2` (friction alone, on
+/// the flat). Where that is less than the authority's deceleration, the authority is capped at it
+/// (ISO 15622's figures are maxima), and the deceleration the ACC plans an approach with
+/// (comfort_decel_mps2) keeps the share of the brakes it has of the authority's low-speed
+/// deceleration (2 of 5 m/s^2 by default): an ACC that planned at 2 m/s^2 on a car that brakes at
+/// 0.7 would wait too long to begin. Elsewhere nothing changes (the same bits).
+void fit_to_brakes(AccAuthorityParams& authority, AccParams& acc, double brake_decel_mps2) noexcept;
 
 /// Limits at this speed (linear between the low and high speeds).
 [[nodiscard]] AuthorityLimits acc_limits_at(const AccAuthorityParams& p, double speed_mps) noexcept;

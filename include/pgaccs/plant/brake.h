@@ -50,6 +50,11 @@ struct BrakeSplitOf {
 };
 using BrakeSplit = BrakeSplitOf<double>;
 
+/// The friction brakes' largest force at the wheels: the master cylinder's pressure limit (eq. 11).
+[[nodiscard]] inline double hydraulic_force_max_N(const BrakeParams& p, double wheel_radius_m) noexcept {
+  return p.pressure_max_MPa * p.torque_per_pressure_NmpMPa / wheel_radius_m;
+}
+
 template <class T>
 [[nodiscard]] inline T brake_pressure_of(const BrakeParams& p, T force_N, double wheel_radius_m) noexcept {
   return force_N * wheel_radius_m / p.torque_per_pressure_NmpMPa;
@@ -99,7 +104,7 @@ template <class T, class Cut>
     s.regen_force_N = lane_select(regen, T(-wheel_torque_Nm(torque, overall_ratio, efficiency) / wheel_radius_m), T(0.0));
   }
   const T friction_N = lane_max(T(0.0), demand_N - s.regen_force_N);
-  const double friction_max_N = p.pressure_max_MPa * p.torque_per_pressure_NmpMPa / wheel_radius_m;
+  const double friction_max_N = hydraulic_force_max_N(p, wheel_radius_m);
   s.hydraulic_saturated = friction_N > friction_max_N;
   s.hydraulic_force_N = lane_min(friction_N, T(friction_max_N));
   s.pressure_MPa = brake_pressure_of(p, s.hydraulic_force_N, wheel_radius_m);
