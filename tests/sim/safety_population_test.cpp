@@ -388,21 +388,21 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityWhenTheSystemEngagesLateOrIsOff
 // beyond any authority of the system, and a threat met while it is off is its as it is handed the
 // car (with the vehicle ahead, seen or not).
 TEST(RandomManeuvers, ASystemEngagedLateIsJudgedFromWhenItIsHandedTheCar) {
-  const std::string coasted =
-      std::regex_replace(random_maneuver_toml(41, 1), std::regex("\\[controller\\]\n"), "[controller]\nengage_time_s = 7.341\n");
-  const Scenario a = load_scenario_text(coasted, "late.toml", repo_path("scenarios")).scenario;
-  KinematicThreat ta;
-  EXPECT_TRUE(run_bare_classified(a, ta).contact);
-  EXPECT_FALSE(ta.inside());
-  EXPECT_TRUE(std::isinf(ta.needed_decel_mps2));
-  EXPECT_FALSE(classify_threat(a).inside());  // the classification alone says the same
-  const std::string hidden =
-      std::regex_replace(random_maneuver_toml(41, 923), std::regex("\\[controller\\]\n"), "[controller]\nengage_time_s = 5.999\n");
-  const Scenario b = load_scenario_text(hidden, "late.toml", repo_path("scenarios")).scenario;
-  KinematicThreat tb;
-  EXPECT_TRUE(run_bare_classified(b, tb).contact);
-  EXPECT_FALSE(tb.inside());
-  EXPECT_NEAR(tb.start_time_s, 6.0, 0.011);  // at the hand-over, the lead hidden
+  // Scenario `index` of seed 41 with the system engaging at `engage`, classified on its bare run.
+  auto late = [](std::uint64_t index, const char* engage, KinematicThreat& threat) {
+    const std::string toml = std::regex_replace(random_maneuver_toml(41, index), std::regex("\\[controller\\]\n"),
+                                                fmt::format("[controller]\nengage_time_s = {}\n", engage));
+    const Scenario s = load_scenario_text(toml, "late.toml", repo_path("scenarios")).scenario;
+    EXPECT_TRUE(run_bare_classified(s, threat).contact) << index;
+    EXPECT_EQ(classify_threat(s).inside(), threat.inside()) << index;  // the classification alone says the same
+  };
+  KinematicThreat coasted, hidden;
+  late(1, "7.341", coasted);
+  EXPECT_FALSE(coasted.inside());
+  EXPECT_TRUE(std::isinf(coasted.needed_decel_mps2));
+  late(923, "5.999", hidden);
+  EXPECT_FALSE(hidden.inside());
+  EXPECT_NEAR(hidden.start_time_s, 6.0, 0.011);  // at the hand-over, the lead hidden
 }
 
 // Regression (found by the EPA list's cars in the random scenarios): the ego speeding up at
