@@ -120,15 +120,20 @@ class ThreatWatch {
   void finish(const Simulator& sim) {
     if (!sim.collided() || engaged_before_contact_) return;
     const VehicleBodyState& ego = sim.body_state();
-    const AuthorityLimits lim = acc_limits_at(s_.controller.acc_authority, ego.v_mps);
-    const double authority = s_.controller.acc_authority.iso15622 ? -lim.accel_min_mps2 : -s_.controller.pi.decel_max_mps2;
-    // The vehicle hit: the ego stops at its bumper.
-    std::size_t hit = 0;
+    const ControllerParams& ctl = sim.scenario().controller;
+    const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
+    const double authority = ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2;
+    // The vehicle hit: the one in the lane nearest the ego, which stopped at its bumper.
+    std::string hit;
+    double nearest = kInf;
     for (std::size_t i = 0; i < s_.traffic.size(); ++i) {
-      const auto& o = sim.traffic_states();
-      if (o[i].in_lane && std::abs(o[i].x_m - ego.x_m) < std::abs(o[hit].x_m - ego.x_m)) hit = i;
+      const OtherVehicleState& o = sim.traffic_states()[i];
+      if (o.in_lane && std::abs(o.x_m - ego.x_m) < nearest) {
+        nearest = std::abs(o.x_m - ego.x_m);
+        hit = s_.traffic[i].name;
+      }
     }
-    worst_ = {true, s_.traffic[hit].name, sim.summary().collision_time_s, ego.v_mps, 0.0, kInf, authority, false};
+    worst_ = {true, hit, sim.summary().collision_time_s, ego.v_mps, 0.0, kInf, authority, false};
   }
   [[nodiscard]] const KinematicThreat& worst() const noexcept { return worst_; }
 

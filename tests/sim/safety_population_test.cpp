@@ -400,6 +400,7 @@ TEST(RandomManeuvers, ASystemEngagedLateIsJudgedFromWhenItIsHandedTheCar) {
   late(1, "7.341", coasted);
   EXPECT_FALSE(coasted.inside());
   EXPECT_TRUE(std::isinf(coasted.needed_decel_mps2));
+  EXPECT_EQ(coasted.vehicle, "lead");  // the vehicle hit
   late(923, "5.999", hidden);
   EXPECT_FALSE(hidden.inside());
   EXPECT_NEAR(hidden.start_time_s, 6.0, 0.011);  // at the hand-over, the lead hidden
