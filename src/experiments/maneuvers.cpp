@@ -78,6 +78,11 @@ void judge(ManeuverResult& r) {
   r.verdict = r.pass ? "pass" : fmt::format("{}", fmt::join(misses, "; "));
 }
 
+// The ACC's deceleration limit at this speed: ISO 15622's authority, or the speed PI's limit.
+double acc_decel_limit_mps2(const ControllerParams& ctl, double v_mps) noexcept {
+  return ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v_mps).accel_min_mps2 : -ctl.pi.decel_max_mps2;
+}
+
 // The threats a bare-ACC run meets, and the worst of them (KinematicThreat): each vehicle is
 // considered when it becomes the one the sensor sees, or brakes harder than when last considered.
 // The system has no authority while it is not engaged (before `engage_time_s`, or without a set
@@ -120,9 +125,7 @@ class ThreatWatch {
   void finish(const Simulator& sim) {
     if (!sim.collided() || engaged_before_contact_) return;
     const VehicleBodyState& ego = sim.body_state();
-    const ControllerParams& ctl = sim.scenario().controller;
-    const AuthorityLimits lim = acc_limits_at(ctl.acc_authority, ego.v_mps);
-    const double authority = ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2;
+    const double authority = acc_decel_limit_mps2(sim.scenario().controller, ego.v_mps);
     // The vehicle hit: the one in the lane nearest the ego, which stopped at its bumper.
     std::string hit;
     double nearest = kInf;
@@ -150,13 +153,10 @@ class ThreatWatch {
     // And so do the car's own brakes: at least what the friction brakes give alone on that downhill
     // (regen and the rolling and air resistance add to it); a car whose brakes cannot reach the
     // ACC's authority is not given it.
-    const VehicleBodyParams& body = s.vehicle.body;
     const double least_grade = s.road.least_grade_from(ego.x_m);
-    const double grip = grip_decel_mps2(s.road.tyre, body.gravity_mps2, least_grade);
-    const double friction = (hydraulic_force_max_N(s.vehicle.brakes, body.wheel_radius_m) +
-                             body.mass_kg * body.gravity_mps2 * std::sin(std::atan(least_grade))) / body.equivalent_mass_kg();
-    const double car = std::min(grip, friction);
-    const double authority = std::min(car, ctl.acc_authority.iso15622 ? -lim.accel_min_mps2 : -ctl.pi.decel_max_mps2);
+    const double car = std::min(grip_decel_mps2(s.road.tyre, s.vehicle.body.gravity_mps2, least_grade),
+                                friction_brake_decel_mps2(s.vehicle.brakes, s.vehicle.body, least_grade));
+    const double authority = std::min(car, acc_decel_limit_mps2(ctl, ego.v_mps));
     // A controller acts on what its sensor has told it: from the first control step after the event
     // (one step), plus the measurement's age. Until then it does what it did (avoids_contact).
     const double delay = ctl.radar.latency_s + s.dt_s;
@@ -168,10 +168,8 @@ class ThreatWatch {
     const double need = least_avoiding_decel_mps2(jerk, ego.x_m, ego.v_mps, accel, path, delay);
     // Inside when the ACC's whole authority (which grows as the speed falls, never beyond the
     // grip) applied from the threat's start plus the sensor's latency avoids contact.
-    const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, accel, path, [&](double v) {
-      return std::min(car, ctl.acc_authority.iso15622 ? -acc_limits_at(ctl.acc_authority, v).accel_min_mps2
-                                                       : -ctl.pi.decel_max_mps2);
-    }, delay);
+    const bool inside = avoids_contact(kInf, jerk, ego.x_m, ego.v_mps, accel, path,
+                                       [&](double v) { return std::min(car, acc_decel_limit_mps2(ctl, v)); }, delay);
     // The worst threat: beyond before inside, then the one furthest beyond (or least inside).
     const double margin = need - authority;
     const bool worse = !worst_.any || (worst_.inside_authority && !inside) ||

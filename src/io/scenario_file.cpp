@@ -471,7 +471,7 @@ void finalize_vehicle(VehicleDraft& d, std::vector<std::string>* warnings) {
       }
     }
     // Can the friction brakes reach the ACC's largest deceleration (ISO 15622's 5 m/s^2) for this mass?
-    const double brake_decel = hydraulic_force_max_N(v.brakes, v.body.wheel_radius_m) / v.body.equivalent_mass_kg();
+    const double brake_decel = friction_brake_decel_mps2(v.brakes, v.body);
     if (brake_decel < AccAuthorityParams{}.decel_max_low_mps2) {
       warnings->push_back(fmt::format(
           "vehicle '{}': the friction brakes give at most {:.2f} m/s^2 at {:.0f} kg (pressure_max_MPa x "

@@ -94,9 +94,8 @@ Simulator::Simulator(Scenario scenario) : scenario_(std::move(scenario)) {
   const RoadLoadParams& rl = scenario_.vehicle.body.road_load;
   motor.spin_drag_in_road_load = rl.model == RoadLoadModel::Coastdown && rl.includes_drive_unit_drag;
   // The ACC knows what its car's friction brakes give (regen and the road load add to it).
-  const VehicleBodyParams& body = scenario_.vehicle.body;
   fit_to_brakes(scenario_.controller.acc_authority, scenario_.controller.acc,
-                hydraulic_force_max_N(scenario_.vehicle.brakes, body.wheel_radius_m) / body.equivalent_mass_kg());
+                friction_brake_decel_mps2(scenario_.vehicle.brakes, scenario_.vehicle.body));
   stop_time_s_ = scenario_.stop.time_s;
   if (scenario_.cycle && !std::isfinite(stop_time_s_)) stop_time_s_ = scenario_.cycle->duration_s();
   max_motor_loss_W_ = 0.0;

@@ -82,8 +82,7 @@ TEST(ScenarioFile, BrakesThatCannotReachTheAccsAuthorityAreWarnedOf) {
   EXPECT_NE(heavy.warnings[0].find("the friction brakes give at most 2.48 m/s^2 at 20000 kg"), std::string::npos) << heavy.warnings[0];
   // The ACC is held within them (fit_to_brakes), in the simulator that runs the car.
   const Simulator sim(heavy.scenario);
-  EXPECT_NEAR(sim.scenario().controller.acc_authority.decel_max_low_mps2,
-              hydraulic_force_max_N(heavy.scenario.vehicle.brakes, 0.33) / heavy.scenario.vehicle.body.equivalent_mass_kg(), 1e-12);
+  EXPECT_NEAR(sim.scenario().controller.acc_authority.decel_max_low_mps2, 12.0 * 1500.0 / 0.33 / (1.1 * 20000.0), 1e-12);
   const LoadedScenario car = load_scenario_text("[simulation]\nstop_time_s = 1\n", "car.toml", test::repo_path("scenarios"));
   EXPECT_TRUE(car.warnings.empty());
   EXPECT_EQ(Simulator(car.scenario).scenario().controller.acc_authority.decel_max_low_mps2, 5.0);

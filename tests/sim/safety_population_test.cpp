@@ -343,7 +343,7 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityWithHeavyCarsAndWeakBrakes) {
     body.mass_kg *= test::uniform(rng, 1.0, 4.0);
     const double brake_decel = test::uniform(rng, 2.0, 8.0);
     s.vehicle.brakes.pressure_max_MPa = brake_decel * body.equivalent_mass_kg() * body.wheel_radius_m / s.vehicle.brakes.torque_per_pressure_NmpMPa;
-    EXPECT_NEAR(hydraulic_force_max_N(s.vehicle.brakes, body.wheel_radius_m) / body.equivalent_mass_kg(), brake_decel, 1e-9);
+    EXPECT_NEAR(friction_brake_decel_mps2(s.vehicle.brakes, body), brake_decel, 1e-9);
     fitted += brake_decel < s.controller.acc_authority.decel_max_low_mps2;
     return std::pair{s, fmt::format("mass {:.0f} kg, brakes {:.3f} m/s^2 ({:.4f} MPa)\n{}", body.mass_kg, brake_decel,
                                     s.vehicle.brakes.pressure_max_MPa, toml)};

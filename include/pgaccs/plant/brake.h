@@ -3,12 +3,14 @@
 /// Blending of regenerative and hydraulic braking (model spec §3.5, paper eq. 9-11). The brake force
 /// demand F_brk comes from the controller; this block decides how much the motor takes.
 
+#include <cmath>
 #include <cstdint>
 #include <type_traits>
 
 #include "pgaccs/energy/battery.h"
 #include "pgaccs/plant/gearbox.h"
 #include "pgaccs/plant/motor.h"
+#include "pgaccs/plant/vehicle.h"
 
 namespace pgaccs {
 
@@ -53,6 +55,14 @@ using BrakeSplit = BrakeSplitOf<double>;
 /// The friction brakes' largest force at the wheels: the master cylinder's pressure limit (eq. 11).
 [[nodiscard]] inline double hydraulic_force_max_N(const BrakeParams& p, double wheel_radius_m) noexcept {
   return p.pressure_max_MPa * p.torque_per_pressure_NmpMPa / wheel_radius_m;
+}
+
+/// The deceleration the friction brakes alone give the car on a grade (rise over run, < 0
+/// downhill): (F_max + M g sin theta) / M_e. Regen and the rolling and air resistance add to it.
+[[nodiscard]] inline double friction_brake_decel_mps2(const BrakeParams& p, const VehicleBodyParams& body,
+                                                      double grade = 0.0) noexcept {
+  const double gravity_N = grade == 0.0 ? 0.0 : body.mass_kg * body.gravity_mps2 * std::sin(std::atan(grade));
+  return (hydraulic_force_max_N(p, body.wheel_radius_m) + gravity_N) / body.equivalent_mass_kg();
 }
 
 template <class T>
