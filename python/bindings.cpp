@@ -375,6 +375,13 @@ PYBIND11_MODULE(_pgaccs, m) {
       .def_readwrite("seed", &IgpsoParams::seed)
       .def_readwrite("threads", &IgpsoParams::threads);
 
+  // Loads an optimisation file as `optimize` (or `baselines`) does, and runs nothing: its ranges' test.
+  m.def("_load_optimize_file", [](const std::string& config, bool baselines) {
+          guarded([&] {
+            (void)load_optimize_file(config, baselines ? OptimizeUse::Baselines : OptimizeUse::Optimize);
+            return 0;
+          });
+        }, py::arg("config"), py::arg("baselines") = false);
   m.def("_optimize_png", [](const std::string& config) {
           return guarded([&] {
             const OptimizeConfig c = load_optimize_file(config);

@@ -7,6 +7,8 @@
 #include "pgaccs/io/errors.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/io/toml_edit.h"
+#include "pgaccs/opt/baselines.h"
+#include "pgaccs/sim/simulator.h"
 #include "text_input.h"
 #include "toml_section.h"
 
@@ -14,7 +16,8 @@ namespace pgaccs {
 
 namespace {
 
-OptimizeConfig load_optimize_table(const toml::table& root, const std::string& path, const nlohmann::json& scenario_overrides) {
+OptimizeConfig load_optimize_table(const toml::table& root, const std::string& path, const nlohmann::json& scenario_overrides,
+                                   OptimizeUse use) {
   OptimizeConfig c;
   TomlSection top(path, "", &root);
   c.name = top.string("name", std::filesystem::path(path).stem().string());
@@ -38,7 +41,15 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
   }
   c.problem.box = Box{{pulse[0], glide[0]}, {pulse[1], glide[1]}};
   c.problem.trip = c.report_trip;
-  c.problem.trip.dt_s = search.number("dt_s", c.report_trip.dt_s, Range::left_open(0.0, 1.0));
+  // The scenario's own range for a step; and the trip at this step must still be a run that fits.
+  c.problem.trip.dt_s = search.number("dt_s", c.report_trip.dt_s, Range::closed(1e-4, 1.0));
+  if (search.has("dt_s")) {
+    try {
+      validate_scenario(c.problem.trip);
+    } catch (const InputError& e) {
+      search.fail("dt_s", fmt::format("= {} makes the search's trip invalid: {}", c.problem.trip.dt_s, e.what()));
+    }
+  }
   c.problem.infeasible_penalty = search.number("infeasible_penalty", c.problem.infeasible_penalty, Range::positive());
   const std::string objective = search.string("objective", "trip_soc_cost", {"trip_soc_cost", "cycle_average_soc_cost"});
   c.problem.objective = objective == "trip_soc_cost" ? PulseGlideObjective::TripSocCost
@@ -48,6 +59,12 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
   TomlSection ig = top.section("igpso");
   IgpsoParams& p = c.igpso;
   p.swarm_size = ig.integer("swarm_size", p.swarm_size, 2, 100000);
+  if (use == OptimizeUse::Baselines && (p.swarm_size < kPagmoMinPopulation || p.swarm_size % 2 != 0)) {
+    ig.fail("swarm_size", fmt::format("= {} cannot be the baselines' population (each pagmo2 algorithm's): DE and CMA-ES need "
+                                      "at least {}, and SGA's SBX crossover pairs its members (allowed: an even number in "
+                                      "[{}, 100000])",
+                                      p.swarm_size, kPagmoMinPopulation, kPagmoMinPopulation + 1));
+  }
   p.iterations = ig.integer("iterations", p.iterations, 1, 1000000);
   p.keep_probability = ig.number("keep_probability", p.keep_probability, Range::closed(0.0, 1.0));
   p.cross_probability = ig.number("cross_probability", p.cross_probability, Range::closed(0.0, 1.0));
@@ -81,6 +98,16 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
   if (c.grid_coarse_step.size() != 2 || c.grid_fine_step.size() != 2) {
     grid.fail("coarse_step_mps2", "and fine_step_mps2 must be [step for a_x1, step for a_x2]");
   }
+  if (use == OptimizeUse::Baselines) {
+    const double coarse = coarse_grid_points(c.problem.box, c.grid_coarse_step);
+    const double fine = fine_grid_points(c.problem.box, c.grid_coarse_step, c.grid_fine_step);
+    if (!(coarse + fine <= kMaxGridPoints)) {
+      grid.fail(coarse >= fine ? "coarse_step_mps2" : "fine_step_mps2",
+                fmt::format("makes the baselines' grid {:.3g} points (coarse {:.3g}, fine {:.3g}) over the search box, more "
+                            "than the {:.0e} it may have; take larger steps",
+                            coarse + fine, coarse, fine, kMaxGridPoints));
+    }
+  }
   grid.finish();
   top.finish();
   validate(c.problem);
@@ -89,12 +116,12 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
 
 }  // namespace
 
-OptimizeConfig load_optimize_file(const std::string& path) {
-  return load_optimize_table(parse_toml_file(path), path, nlohmann::json::object());
+OptimizeConfig load_optimize_file(const std::string& path, OptimizeUse use) {
+  return load_optimize_table(parse_toml_file(path), path, nlohmann::json::object(), use);
 }
 
 OptimizeConfig load_optimize_text(const std::string& text, const std::string& path, const nlohmann::json& scenario_overrides) {
-  return load_optimize_table(parse_toml_text(text, path), path, scenario_overrides);
+  return load_optimize_table(parse_toml_text(text, path), path, scenario_overrides, OptimizeUse::Optimize);
 }
 
 }  // namespace pgaccs

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "pgaccs/io/errors.h"
 #include "pgaccs/opt/pagmo_module.h"
@@ -12,12 +13,21 @@
 namespace pgaccs {
 namespace {
 
+// lo, lo + step, ... up to hi, and hi itself where the steps fall short of it.
 std::vector<double> axis(double lo, double hi, double step) {
   std::vector<double> v;
   const auto n = static_cast<long>(std::floor((hi - lo) / step + 1e-9));
   for (long k = 0; k <= n; ++k) v.push_back(lo + static_cast<double>(k) * step);
   if (hi - v.back() > 1e-9 * step) v.push_back(hi);
   return v;
+}
+
+// axis(lo, hi, step).size(), counted (a step too fine to build the axis is counted all the same).
+double axis_points(double lo, double hi, double step) {
+  const double n = std::floor((hi - lo) / step + 1e-9);
+  if (!(n < 1e15)) return n + 1.0;  // beyond any grid that could run; the tail no longer counts
+  const double last = lo + static_cast<double>(static_cast<long>(n)) * step;
+  return n + 1.0 + (hi - last > 1e-9 * step ? 1.0 : 0.0);
 }
 
 // All points of the grid spanned by the axes (row-major), evaluated in parallel.
@@ -51,32 +61,45 @@ std::vector<std::vector<double>> coarse_axes(const Box& box, const std::vector<d
   return axes;
 }
 
-// The fine grid's axes: +-2 coarse steps around `centre`, within the box.
+// The fine grid's span in dimension d: +-2 coarse steps around `centre`, within the box.
+std::pair<double, double> fine_span(const Box& box, const Point& centre, const std::vector<double>& coarse_step,
+                                    std::size_t d) {
+  return {std::max(box.lower[d], centre[d] - 2.0 * coarse_step[d]), std::min(box.upper[d], centre[d] + 2.0 * coarse_step[d])};
+}
+
 std::vector<std::vector<double>> fine_axes(const Box& box, const Point& centre, const std::vector<double>& coarse_step,
                                            const std::vector<double>& fine_step) {
   std::vector<std::vector<double>> axes;
   for (std::size_t d = 0; d < box.dim(); ++d) {
-    const double lo = std::max(box.lower[d], centre[d] - 2.0 * coarse_step[d]);
-    const double hi = std::min(box.upper[d], centre[d] + 2.0 * coarse_step[d]);
+    const auto [lo, hi] = fine_span(box, centre, coarse_step, d);
     axes.push_back(axis(lo, hi, fine_step[d]));
   }
   return axes;
 }
 
-std::size_t points(const std::vector<std::vector<double>>& axes) {
-  std::size_t n = 1;
-  for (const auto& a : axes) n *= a.size();
+}  // namespace
+
+double coarse_grid_points(const Box& box, const std::vector<double>& coarse_step) {
+  double n = 1.0;
+  for (std::size_t d = 0; d < box.dim(); ++d) n *= axis_points(box.lower[d], box.upper[d], coarse_step[d]);
   return n;
 }
 
-}  // namespace
+double fine_grid_points(const Box& box, const std::vector<double>& coarse_step, const std::vector<double>& fine_step) {
+  // Around the box's middle: the whole span, unless the best lies nearer an edge.
+  Point middle(box.dim());
+  for (std::size_t d = 0; d < box.dim(); ++d) middle[d] = 0.5 * (box.lower[d] + box.upper[d]);
+  double n = 1.0;
+  for (std::size_t d = 0; d < box.dim(); ++d) {
+    const auto [lo, hi] = fine_span(box, middle, coarse_step, d);
+    n *= axis_points(lo, hi, fine_step[d]);
+  }
+  return n;
+}
 
 std::size_t planned_grid_evaluations(const Box& box, const std::vector<double>& coarse_step,
                                      const std::vector<double>& fine_step) {
-  // The fine grid as around the box's middle: whole, unless the best lies nearer an edge.
-  Point middle(box.dim());
-  for (std::size_t d = 0; d < box.dim(); ++d) middle[d] = 0.5 * (box.lower[d] + box.upper[d]);
-  return points(coarse_axes(box, coarse_step)) + points(fine_axes(box, middle, coarse_step, fine_step));
+  return static_cast<std::size_t>(coarse_grid_points(box, coarse_step) + fine_grid_points(box, coarse_step, fine_step));
 }
 
 GridResult grid_search(const Fitness& f, const Box& box, const std::vector<double>& coarse_step,

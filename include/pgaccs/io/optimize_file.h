@@ -27,8 +27,18 @@ struct OptimizeConfig {
   std::vector<std::string> warnings;
 };
 
+/// What the file is loaded for: `baselines` also runs the grid and pagmo2's algorithms on it, which
+/// ask more of `[igpso] swarm_size` (each algorithm's population) and of `[grid]` (its size).
+enum class OptimizeUse { Optimize, Baselines };
+
+/// The smallest population pagmo2's DE and CMA-ES accept (their own checks); SGA's SBX crossover
+/// also wants an even one.
+inline constexpr int kPagmoMinPopulation = 5;
+/// The most points the baselines' grid may have (coarse and fine together), as for a sweep.
+inline constexpr double kMaxGridPoints = 1e7;
+
 /// @throws InputError naming file, line, key and value
-[[nodiscard]] OptimizeConfig load_optimize_file(const std::string& path);
+[[nodiscard]] OptimizeConfig load_optimize_file(const std::string& path, OptimizeUse use = OptimizeUse::Optimize);
 
 /// The same from text that stands at `path` (relative paths resolve against its directory), with
 /// dotted-key overrides applied to the trip scenario it names (for sweeps).

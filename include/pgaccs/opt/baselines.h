@@ -23,8 +23,14 @@ struct GridResult {
 [[nodiscard]] GridResult grid_search(const Fitness& f, const Box& box, const std::vector<double>& coarse_step,
                                      const std::vector<double>& fine_step, int threads);
 
-/// Evaluations grid_search makes at most: the coarse grid's, and the fine grid's around an interior
-/// best (for progress: the fine grid is smaller where the best lies at the box's edge).
+/// Points of grid_search's coarse grid, and of its fine grid around an interior best (smaller
+/// where the best lies at the box's edge); counted, not built, so that a step too fine to run
+/// can be refused before anything is allocated.
+[[nodiscard]] double coarse_grid_points(const Box& box, const std::vector<double>& coarse_step);
+[[nodiscard]] double fine_grid_points(const Box& box, const std::vector<double>& coarse_step,
+                                      const std::vector<double>& fine_step);
+
+/// Evaluations grid_search makes at most: the two counts above (for progress).
 [[nodiscard]] std::size_t planned_grid_evaluations(const Box& box, const std::vector<double>& coarse_step,
                                                    const std::vector<double>& fine_step);
 
