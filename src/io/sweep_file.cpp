@@ -171,19 +171,21 @@ SweepSpec load_sweep_file(const std::string& path) {
       ax.lo = r[0];
       ax.hi = r[1];
       ax.integer = a.boolean("integer", false);
-      ax.steps = a.integer("steps", 0, 0, kMaxPoints);
-      if (s.design == SweepDesign::Factorial && ax.steps < 2) a.fail("steps", "is required (>= 2) for a range in a factorial design");
-      if (s.design != SweepDesign::Factorial && a.has("steps")) a.fail("steps", "belongs to a factorial design (samples set the count)");
-    }
-    if (s.design != SweepDesign::Factorial && list && s.design == SweepDesign::LatinHypercube) {
-      // A list in a Latin hypercube: its values are drawn in equal shares, like strata.
+      if (s.design == SweepDesign::Factorial) {
+        if (!a.has("steps")) a.fail("steps", "is required (>= 2) for a range in a factorial design");
+        ax.steps = a.integer("steps", 0, 2, kMaxPoints);
+      } else if (a.has("steps")) {
+        a.fail("steps", "belongs to a factorial design (samples set the count)");
+      }
     }
     a.finish();
     points *= list ? static_cast<double>(ax.values.size()) : static_cast<double>(std::max(ax.steps, 1));
     s.axes.push_back(std::move(ax));
   }
   if (s.design == SweepDesign::Factorial && points > kMaxPoints) {
-    top.fail_table(fmt::format("has {:.3g} points, more than the {} a sweep may have", points, kMaxPoints));
+    throw InputError(fmt::format("{}: design: the factorial design has {:.3g} points (the product of the axes' counts), more "
+                                 "than the {} a sweep may have",
+                                 top.where("design"), points, kMaxPoints));
   }
   top.finish();
   check_axes_against_base(s);
