@@ -1,6 +1,8 @@
 #include "pgaccs/opt/search_space.h"
 
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -9,6 +11,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 
 namespace pgaccs {
 
@@ -25,6 +28,10 @@ void parallel_for(std::size_t n, int threads, const std::function<void(std::size
   // oneTBB's scheduler (work stealing, nesting-safe); each index once, results land in the
   // caller's slots, so the outcome does not depend on the thread count. The first exception
   // cancels the rest and is rethrown here.
+  // More threads than cores is what the caller asked for: without room in oneTBB's thread pool (one
+  // worker fewer than the cores) the arena would get fewer, and oneTBB would print a warning.
+  std::optional<tbb::global_control> room;
+  if (workers > tbb::info::default_concurrency()) room.emplace(tbb::global_control::max_allowed_parallelism, workers);
   tbb::task_arena arena(workers);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
