@@ -52,13 +52,14 @@ constexpr int kExitBadInput = 2;
 CLI::Validator finite_in(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
+        // Decimal only: std::stod would also take leading blanks, hexadecimal and "infinity".
+        static const std::regex decimal(R"(^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$)");
         double v = 0.0;
         try {
-          std::size_t used = 0;
-          v = std::stod(text, &used);
-          if (used != text.size()) return fmt::format("'{}' is not a number", text);
-        } catch (const std::exception&) {
-          return fmt::format("'{}' is not a number", text);
+          if (!std::regex_match(text, decimal)) return fmt::format("'{}' is not a number", text);
+          v = std::stod(text);
+        } catch (const std::exception&) {  // beyond a double's range
+          return fmt::format("{} is not in [{}, {}]", text, lo, hi);
         }
         if (!std::isfinite(v)) return fmt::format("{} is not finite", text);
         if (v < lo || v > hi) return fmt::format("{} is not in [{}, {}]", text, lo, hi);
@@ -70,10 +71,10 @@ CLI::Validator finite_in(double lo, double hi) {
 CLI::Validator integer_in(long long lo, long long hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
+        static const std::regex whole(R"(^[+-]?[0-9]+$)");
         try {
-          std::size_t used = 0;
-          const long long v = std::stoll(text, &used);
-          if (used != text.size()) return fmt::format("'{}' is not a whole number", text);
+          if (!std::regex_match(text, whole)) return fmt::format("'{}' is not a whole number in [{}, {}]", text, lo, hi);
+          const long long v = std::stoll(text);
           if (v < lo || v > hi) return fmt::format("{} is not in [{}, {}]", text, lo, hi);
         } catch (const std::exception&) {
           return fmt::format("'{}' is not a whole number in [{}, {}]", text, lo, hi);
@@ -81,6 +82,13 @@ CLI::Validator integer_in(long long lo, long long hi) {
         return {};
       },
       fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+// A file, directory or name: an empty one names nothing (and must not fall back to a default).
+CLI::Validator named(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string { return text.empty() ? fmt::format("is empty: give {}", what) : std::string(); },
+      "");
 }
 
 // A Dask scheduler's address, tcp://HOST:PORT or tls://HOST:PORT (Python checks that one answers).
@@ -231,7 +239,7 @@ int optimize(const std::string& config_path, const Common& c, int trace_every, c
 
 int baselines(const std::string& config_path, const Common& c, int seeds, const std::string& cmdline) {
   InputRecord record;
-  const OptimizeConfig cfg = load_optimize_file(config_path);
+  const OptimizeConfig cfg = load_optimize_file(config_path, OptimizeUse::Baselines);
   const OutputDirectory out = prepare_output_directory(c.out_dir, c.force);
   Progress progress(c.quiet);
   const auto t0 = std::chrono::steady_clock::now();
@@ -603,7 +611,7 @@ int main(int argc, char** argv) {
   TraceOptions run_t;
   std::string scenario_path;
   auto* run = app.add_subcommand("run", "run a scenario file");
-  run->add_option("scenario", scenario_path, "scenario TOML file")->required();
+  run->add_option("scenario", scenario_path, "scenario TOML file")->required()->check(named("a scenario file"));
   add_common(run, run_c, "out");
   add_trace_options(run, run_t);
 
@@ -616,7 +624,8 @@ int main(int argc, char** argv) {
   cyc->add_option("cycle", cycle_name, "built-in cycle name (" + fmt::format("{}", fmt::join(builtin_cycle_names(), ", ")) +
                                            ") or CSV file")
       ->required();
-  cyc->add_option("--vehicle", vehicle_name, "vehicle TOML file or library name (pgaccs vehicles; default: the paper's D-class sedan)");
+  cyc->add_option("--vehicle", vehicle_name, "vehicle TOML file or library name (pgaccs vehicles; default: the paper's D-class sedan)")
+      ->check(named("a vehicle file or a library vehicle's name (pgaccs vehicles)"));
   cyc->add_option("--brakes", brakes, "brake strategy")->check(CLI::IsMember({"regen_first", "hydraulic_only"}));
   cyc->add_option("--dt", dt_s, "time step, s")->check(finite_in(1e-4, 1.0))->capture_default_str();
   cyc->add_option("--soc", soc, "initial SOC")->check(finite_in(0.0, 1.0))->capture_default_str();
@@ -636,7 +645,7 @@ int main(int argc, char** argv) {
   std::string optimize_config;
   int opt_trace_every = 10;
   auto* opt = app.add_subcommand("optimize", "tune pulse-and-glide with IGPSO and compare with CC (experiments C, D)");
-  opt->add_option("config", optimize_config, "optimisation TOML file (experiments/*.toml)")->required();
+  opt->add_option("config", optimize_config, "optimisation TOML file (experiments/*.toml)")->required()->check(named("an optimisation file"));
   opt->add_option("--trace-every", opt_trace_every, "keep every n-th step in the traces (1: all)")
       ->check(integer_in(1, 1'000'000))
       ->capture_default_str();
@@ -646,7 +655,7 @@ int main(int argc, char** argv) {
   std::string base_config;
   int base_seeds = 20;
   auto* base = app.add_subcommand("baselines", "grid, IGPSO and pagmo's PSO/SGA/DE/CMA-ES on one budget and the same seeds");
-  base->add_option("config", base_config, "optimisation TOML file")->required();
+  base->add_option("config", base_config, "optimisation TOML file")->required()->check(named("an optimisation file"));
   base->add_option("--seeds", base_seeds, "seeds 1..n for every algorithm")->check(integer_in(1, 1000))->capture_default_str();
   add_common(base, base_c, "out/baselines");
 
@@ -686,9 +695,12 @@ int main(int argc, char** argv) {
   std::string val_reference = data_root() + "/data/validation/epa_2022_unadjusted.csv";
   auto* valc = app.add_subcommand("validate", "drive the vehicle library on UDDS and HWFET and compare with the EPA's results");
   valc->add_option("--reference", val_reference, "CSV of measured results (vehicle, cycle, wall_Wh_per_mi, source_row)")
+      ->check(named("a CSV file"))
       ->capture_default_str();
-  valc->add_option("--vehicles-dir", val.vehicles_dir, "directory of <vehicle>.toml files")->capture_default_str();
-  valc->add_option("--vehicle", val.vehicles, "only this vehicle (repeatable)");
+  valc->add_option("--vehicles-dir", val.vehicles_dir, "directory of <vehicle>.toml files")
+      ->check(named("a directory"))
+      ->capture_default_str();
+  valc->add_option("--vehicle", val.vehicles, "only this vehicle (repeatable)")->check(named("a vehicle's name"));
   valc->add_option("--max-error", val.max_error_percent, "bound on each point's error, %")
       ->check(finite_in(0.0, 100.0))
       ->capture_default_str();
@@ -706,11 +718,14 @@ int main(int argc, char** argv) {
   int platoon_copies = 5, platoon_threads = 0;
   std::vector<std::string> platoon_followers;
   auto* plc = app.add_subcommand("platoon", "a string of controlled cars behind a scenario's lead: per-car energy, gaps and string stability");
-  plc->add_option("scenario", platoon_path, "scenario file: the first car and the lead it follows")->required();
+  plc->add_option("scenario", platoon_path, "scenario file: the first car and the lead it follows")
+      ->required()
+      ->check(named("a scenario file"));
   plc->add_option("--followers", platoon_copies, "copies of the first car behind it (when no --follower is given)")
       ->check(integer_in(0, 1000))
       ->capture_default_str();
-  plc->add_option("--follower", platoon_followers, "a follower's scenario file: its vehicle and controller (repeatable, in order)");
+  plc->add_option("--follower", platoon_followers, "a follower's scenario file: its vehicle and controller (repeatable, in order)")
+      ->check(named("a scenario file"));
   plc->add_option("--threads", platoon_threads, "threads: the cars run at once, each behind the car ahead (0: all cores)")
       ->check(integer_in(0, 4096))
       ->capture_default_str();
@@ -721,7 +736,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> ts_files;
   TimestepStudyOptions ts;
   auto* tsc = app.add_subcommand("timestep", "accuracy against cost of the time step: scenarios at several dt_s, errors and run times");
-  tsc->add_option("scenarios", ts_files, "scenario files (default: the NEDC of B, UDDS, the PnG trip of C)");
+  tsc->add_option("scenarios", ts_files, "scenario files (default: the NEDC of B, UDDS, the PnG trip of C)")
+      ->check(named("a scenario file"));
   tsc->add_option("--dt", ts.dts_s, "time steps, s (comma-separated; the finest is the reference)")
       ->delimiter(',')
       ->check(finite_in(1e-4, 1.0))
@@ -738,7 +754,7 @@ int main(int argc, char** argv) {
   std::string sweep_path, scheduler;
   int sweep_threads = 0, sweep_batch = 32;
   auto* sw = app.add_subcommand("sweep", "run a sweep file: a base scenario or optimisation over axes of any of its keys");
-  sw->add_option("sweep", sweep_path, "sweep TOML file (docs/sweep-format.md)")->required();
+  sw->add_option("sweep", sweep_path, "sweep TOML file (docs/sweep-format.md)")->required()->check(named("a sweep file"));
   sw->add_option("--threads", sweep_threads, "threads (0: all cores)")->check(integer_in(0, 4096))->capture_default_str();
   auto* sw_scheduler = sw->add_option("--scheduler", scheduler, "run on a Dask cluster at this address (tcp://HOST:PORT)")
                            ->check(dask_address());

@@ -54,6 +54,29 @@ def test_every_option_is_documented_and_every_documented_one_exists(command):
     assert documented - actual == set(), f"pgaccs {command}: docs/cli.md documents options it does not have"
 
 
+def help_ranges(command):
+    """{option: (lo, hi)} for each option whose --help gives an interval."""
+    text = subprocess.run([CLI, command, "--help"], check=True, capture_output=True, text=True).stdout
+    return {m[0]: (float(m[1]), float(m[2])) for m in
+            re.findall(r"^\s+(?:-\w,)?(--[a-z][a-z0-9-]*) (?:FLOAT|U?INT)\S* in \[([^],]+), ([^],]+)\]", text, re.M)}
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_option_range_the_program_enforces_is_the_documented_one(command):
+    """The table row of each option --help gives an interval names the same interval ([a, b], or a..b
+    for a count), unless it sends the reader to another command's row ("as for `run`")."""
+    rows = {m.group(1): m.group(0) for m in re.finditer(r"^\| `(--[a-z][a-z0-9-]*)`.*$", cli_md_sections()[command], re.M)}
+    for option, (lo, hi) in help_ranges(command).items():
+        row = rows.get(option)
+        assert row, f"pgaccs {command} {option}: no row of its own in docs/cli.md"
+        if "as for `" in row:
+            continue
+        num = r"-?[0-9.]+(?:e-?[0-9]+)?"
+        found = [(float(a), float(b)) for a, b in re.findall(r"\[(" + num + r"), (" + num + r")\]", row)]
+        found += [(float(a), float(b)) for a, b in re.findall(r"\b(\d+)\.\.(\d+)\b", row)]
+        assert (lo, hi) in found, f"pgaccs {command} {option}: --help allows [{lo}, {hi}], docs/cli.md says: {row}"
+
+
 def test_every_command_is_documented():
     out = subprocess.run([CLI, "--help"], check=True, capture_output=True, text=True).stdout
     listed = set(re.findall(r"^\s{2}(\w+)\s", out.split("SUBCOMMANDS")[-1], re.M))

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <sys/wait.h>
 
 #include "pgaccs/io/errors.h"
@@ -185,6 +186,9 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
   const std::string src = PGACCS_SOURCE_DIR;
   const std::string scen = src + "/scenarios/a1_lead_accelerates.toml", opt = src + "/experiments/c_png_igpso.toml";
   const std::string sweep = src + "/experiments/sweeps/cc_speed_mass.toml";
+  // A swarm optimize runs, and pagmo2's SGA cannot (it pairs its population).
+  const std::string odd_swarm = (work / "odd_swarm.toml").string();
+  std::ofstream(odd_swarm) << "scenario = \"" << src << "/scenarios/c_png_trip.toml\"\n[igpso]\nswarm_size = 5\n";
   const struct {
     std::string args, fragment;
   } cases[] = {
@@ -208,9 +212,22 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
       {"cycle NEDC --driver-kp 0", "--driver-kp"},
       {"cycle LA92", "unknown built-in drive cycle 'LA92'"},
       {"cycle NEDC --vehicle no_such.toml", "no_such.toml"},
+      // An empty name names nothing: never the default car, never the working directory.
+      {"cycle NEDC --vehicle ''", "--vehicle: is empty"},
+      {"run ''", "scenario: is empty"},
+      {"validate --reference ''", "--reference: is empty"},
+      {"validate --vehicles-dir ''", "--vehicles-dir: is empty"},
+      {"platoon " + scen + " --follower ''", "--follower: is empty"},
+      // Decimal numbers only: no blanks, hexadecimal or words that std::stod would read.
+      {"cycle NEDC --driver-kp 0x10", "--driver-kp: '0x10' is not a number"},
+      {"cycle NEDC --soc .5e", "--soc: '.5e' is not a number"},
+      {"validate --max-error 1e400", "--max-error: 1e400 is not in [0, 100]"},
+      {"maneuvers --random 3.0", "--random: '3.0' is not a whole number"},
+      {"maneuvers --random 0x3", "--random: '0x3' is not a whole number"},
       {"optimize " + opt + " --trace-every 0", "--trace-every"},
       {"optimize no_such.toml", "no_such.toml"},
       {"baselines " + opt + " --seeds 0", "--seeds"},
+      {"baselines " + odd_swarm, "igpso.swarm_size = 5 cannot be the baselines' population"},
       {"reproduce --seeds -3", "--seeds"},
       {"reproduce --pagmo-seeds x", "--pagmo-seeds"},
       {"maneuvers --dir /nonexistent_dir", "nonexistent_dir"},
@@ -236,5 +253,25 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << c.args << ": " << text;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+  fs::remove_all(work);
+}
+
+// More threads than cores is a valid request (docs/cli.md), and --quiet stays
+// quiet. oneTBB's pool has one worker fewer than the cores; an arena wider than that got fewer
+// threads and oneTBB printed "TBB Warning: The number of workers is currently limited to ...".
+TEST(CliOptions, MoreThreadsThanCoresRunQuietly) {
+  const fs::path work = fs::temp_directory_path() / ("pgaccs_cli_threads_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  fs::create_directories(work);
+  const std::string threads = std::to_string(2 * std::thread::hardware_concurrency() + 1);
+  const fs::path err = work / "err.txt";
+  const int code = test::run_cli_argv({"sweep", std::string(PGACCS_SOURCE_DIR) + "/experiments/sweeps/cycles_soc.toml",
+                                       "--threads", threads, "--out", (work / "out").string(), "-q"},
+                                      err.string());
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(code, 0) << text;
+  EXPECT_EQ(text, "");
+  EXPECT_TRUE(fs::exists(work / "out" / "results.csv"));
   fs::remove_all(work);
 }
