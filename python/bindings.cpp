@@ -305,7 +305,7 @@ PYBIND11_MODULE(_pgaccs, m) {
   }, "NEDC breakpoints: (t_s, v_kmh)");
 
   py::class_<Fitness>(m, "Fitness", "a thread-safe C++ fitness (for example the built-in PnG trip)")
-      .def("__call__", [](const Fitness& f, const Point& x) { return f(x); });
+      .def("__call__", [](const Fitness& f, const Point& x) { return guarded([&] { return f(x); }); });
 
   m.def("png_fitness", [](const Scenario& trip, const std::string& objective) {
           return guarded([&] {
@@ -322,6 +322,10 @@ PYBIND11_MODULE(_pgaccs, m) {
 
   m.def("_igpso", [](py::object fitness, const Point& lower, const Point& upper, const IgpsoParams& p) {
           Box box{lower, upper};
+          guarded([&] {
+            validate(p);  // as given: a Python fitness then runs on one thread whatever `threads` says
+            return 0;
+          });
           IgpsoResult r;
           if (py::isinstance<Fitness>(fitness)) {
             const Fitness f = fitness.cast<Fitness>();

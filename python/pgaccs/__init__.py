@@ -283,8 +283,10 @@ def run_many(scenarios: Sequence[Union[str, Scenario]], threads: int = 0) -> Lis
     without traffic (set speeds, PnG settings, starting speed and SOC, trip lengths, drive cycles)
     run together in the batch engine's SIMD lanes (docs/batch-engine.md); the others alone.
     Raises ValueError naming the first scenario that is refused (its index and name)."""
-    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 0:
-        raise ValueError(f"threads = {threads!r} must be a whole number >= 0 (0: every core)")
+    if isinstance(scenarios, (str, bytes, os.PathLike, Scenario)):
+        raise TypeError("run_many takes a list of scenarios or scenario files, not one; for one, use run()")
+    if not isinstance(threads, int) or isinstance(threads, bool) or not 0 <= threads <= 4096:
+        raise ValueError(f"threads = {threads!r} must be a whole number in [0, 4096] (0: every core)")
     cars = [_core(load_scenario(s) if isinstance(s, str) else s) for s in scenarios]
     return [json.loads(s) for s in _pgaccs._run_many(cars, threads)]
 

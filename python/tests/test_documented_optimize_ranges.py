@@ -152,3 +152,59 @@ def test_baselines_refuse_a_population_pagmo_cannot_take_and_a_grid_too_fine_to_
     path.write_text(f'scenario = "{TRIP}"\n[grid]\nfine_step_mps2 = [1e-5, 1e-4]\n')
     with pytest.raises(ValueError, match=r"o.toml:3: grid.fine_step_mps2 makes the baselines' grid 3.2e\+07 points"):
         pgaccs._pgaccs._load_optimize_file(str(path), baselines=True)
+
+
+class Accepted(Exception):
+    """Raised by the fitness on its first call: the settings were accepted."""
+
+
+def _stop_at_first_call(x):
+    raise Accepted()
+
+
+IGPSO_CASES = [c for c in CASES if c.values[0] == "igpso"]
+
+
+@pytest.mark.parametrize("section,key,value,allowed,documented,pair", IGPSO_CASES)
+def test_pythons_igpso_takes_the_settings_the_file_takes(section, key, value, allowed, documented, pair):
+    """pgaccs.igpso(**settings) holds each [igpso] key to the same documented range as the file."""
+    settings = {key: int(value) if key in INTEGERS and float(value).is_integer() else value}
+    if key in SHARES:
+        rest = [k for k in SHARES if k != key]
+        left = max(0.0, min(1.0, 1.0 - float(value)))
+        settings.update({rest[0]: left, rest[1]: 0.0})
+    if key == "seed" and value < 0:
+        with pytest.raises(TypeError):  # an unsigned field: pybind11 refuses it before IGPSO sees it
+            pgaccs.igpso(_stop_at_first_call, [0.0], [1.0], **settings)
+        return
+    if allowed:
+        with pytest.raises(Accepted):
+            pgaccs.igpso(_stop_at_first_call, [0.0], [1.0], **settings)
+        return
+    with pytest.raises(ValueError) as e:
+        pgaccs.igpso(_stop_at_first_call, [0.0], [1.0], **settings)
+    error = str(e.value)
+    assert own_range_refusal(error, key), error
+    m = re.search(INTERVAL, error)
+    if m:
+        assert interval(m.groups()) == documented, f"message and doc disagree: {error}"
+    else:
+        assert re.search(r"must be >=? " + NUM + r"$", error), error
+
+
+def test_the_png_fitness_takes_only_points_a_scenario_file_could_hold():
+    f = pgaccs.png_fitness(TRIP)
+    for point, message in (([0.5], r"a point is \[a_x1, a_x2\] \(2 values\), not 1 values"),
+                           ([float("nan"), -0.1], r"a_x1 = nan must be in \[0, 10\]"),
+                           ([10.5, -0.1], r"a_x1 = 10.5 must be in \[0, 10\]"),
+                           ([0.5, 0.01], r"a_x2 = 0.01 must be in \[-10, 0\]")):
+        with pytest.raises(ValueError, match=message):
+            f(point)
+    assert 0.0 < f([0.6122, -0.0552]) < 0.05  # the paper's optimum: a SOC cost of a few per cent
+
+
+def test_run_many_refuses_one_scenario_given_as_the_list():
+    with pytest.raises(TypeError, match="a list of scenarios"):
+        pgaccs.run_many(TRIP)
+    with pytest.raises(ValueError, match=r"threads = -1 must be a whole number in \[0, 4096\]"):
+        pgaccs.run_many([TRIP], threads=-1)

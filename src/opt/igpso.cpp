@@ -4,11 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "pgaccs/io/errors.h"
 
 namespace pgaccs {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
 namespace {
 
 struct Particle {
@@ -88,23 +93,34 @@ void pso_step(const IgpsoParams& p, const Box& box, const Point& global_best, st
 }  // namespace
 
 void validate(const IgpsoParams& p) {
-  auto bad = [](const char* key, double v, const char* allowed) {
-    throw InputError(fmt::format("igpso.{} = {} must be {}", key, v, allowed));
+  // The ranges docs/optimize-format.md gives (the file loader's), for callers that set the fields
+  // themselves (Python's igpso()).
+  auto in = [](const char* key, double v, double lo, double hi, bool lo_open = false) {
+    if (!(std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi)) {
+      throw InputError(hi == kInf ? fmt::format("igpso.{} = {} must be {} {}", key, v, lo_open ? ">" : ">=", lo)
+                                  : fmt::format("igpso.{} = {} must be in {}{}, {}]", key, v, lo_open ? "(" : "[", lo, hi));
+    }
   };
-  if (p.swarm_size < 2) bad("swarm_size", p.swarm_size, ">= 2");
-  if (p.iterations < 1) bad("iterations", p.iterations, ">= 1");
+  in("swarm_size", p.swarm_size, 2, 100000);
+  in("iterations", p.iterations, 1, 1000000);
   for (auto [k, v] : {std::pair{"keep_probability", p.keep_probability}, {"cross_probability", p.cross_probability},
                       {"mutation_probability", p.mutation_probability}}) {
-    if (!(v >= 0.0 && v <= 1.0)) bad(k, v, "in [0, 1]");
+    in(k, v, 0.0, 1.0);
   }
   const double sum = p.keep_probability + p.cross_probability + p.mutation_probability;
   if (std::abs(sum - 1.0) > 1e-9) {
     throw InputError(fmt::format("igpso: keep_probability + cross_probability + mutation_probability = {} must be 1 "
                                  "(they share out the swarm in a GA step)", sum));
   }
-  if (!(p.velocity_max_fraction > 0.0)) bad("velocity_max_fraction", p.velocity_max_fraction, "> 0");
-  if (!(p.aggregation_threshold >= 0.0)) bad("aggregation_threshold", p.aggregation_threshold, ">= 0");
-  if (!(p.ga_mutation_sigma_fraction >= 0.0)) bad("ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction, ">= 0");
+  in("inertia_w", p.inertia_w, 0.0, 2.0);
+  in("cognitive_c1", p.cognitive_c1, 0.0, 4.0);
+  in("social_c2", p.social_c2, 0.0, 4.0);
+  in("velocity_max_fraction", p.velocity_max_fraction, 0.0, 1.0, true);
+  in("ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction, 0.0, kInf);
+  in("aggregation_threshold", p.aggregation_threshold, 0.0, kInf);
+  in("eq26_scale", p.eq26_scale, 0.0, kInf);
+  in("seed", static_cast<double>(p.seed), 0.0, 2147483647.0);
+  in("threads", p.threads, 0, 1024);
 }
 
 double aggregation_variance(const std::vector<double>& fitness) noexcept {
@@ -120,7 +136,12 @@ double aggregation_variance(const std::vector<double>& fitness) noexcept {
 IgpsoResult igpso_minimize(const Fitness& f, const Box& box, const IgpsoParams& p,
                            const std::function<void(const IgpsoIteration&)>& on_iteration) {
   validate(p);
-  if (box.dim() == 0 || box.upper.size() != box.dim()) throw InputError("igpso: the search box has no dimensions");
+  if (box.upper.size() != box.dim()) {
+    throw InputError(fmt::format("igpso: the search box's lower bound has {} values and its upper bound {}: give one of each "
+                                 "per dimension",
+                                 box.dim(), box.upper.size()));
+  }
+  if (box.dim() == 0) throw InputError("igpso: the search box has no dimensions");
   for (std::size_t d = 0; d < box.dim(); ++d) {
     if (!(box.upper[d] > box.lower[d])) {
       throw InputError(fmt::format("igpso: search box dimension {}: upper {} must be above lower {}", d,

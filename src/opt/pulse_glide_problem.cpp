@@ -135,10 +135,32 @@ std::vector<PulseGlideOutcome> evaluate_pulse_glide_batch(const PulseGlideProble
   return out;
 }
 
+namespace {
+
+// A point is a scenario's two accelerations: what the scenario file allows them, and no other
+// length (the optimisers' boxes lie inside; a caller from Python may give anything).
+void check_pulse_glide_point(const Point& x) {
+  if (x.size() != 2) {
+    throw InputError(fmt::format("PnG fitness: a point is [a_x1, a_x2] (2 values), not {} values", x.size()));
+  }
+  if (!(x[0] >= 0.0 && x[0] <= 10.0)) {
+    throw InputError(fmt::format("PnG fitness: a_x1 = {} must be in [0, 10] (controller.pulse_glide.pulse_accel_mps2)", x[0]));
+  }
+  if (!(x[1] >= -10.0 && x[1] <= 0.0)) {
+    throw InputError(fmt::format("PnG fitness: a_x2 = {} must be in [-10, 0] (controller.pulse_glide.glide_accel_mps2)", x[1]));
+  }
+}
+
+}  // namespace
+
 Fitness pulse_glide_fitness(const PulseGlideProblem& p) {
   validate(p);
-  auto one = [p](const Point& x) { return evaluate_pulse_glide(p, x[0], x[1]).fitness; };
+  auto one = [p](const Point& x) {
+    check_pulse_glide_point(x);
+    return evaluate_pulse_glide(p, x[0], x[1]).fitness;
+  };
   auto many = [p](const Point* xs, std::size_t n, double* out) {
+    for (std::size_t k = 0; k < n; ++k) check_pulse_glide_point(xs[k]);
     const std::vector<PulseGlideOutcome> r = evaluate_pulse_glide_batch(p, xs, n);
     for (std::size_t k = 0; k < n; ++k) out[k] = r[k].fitness;
   };

@@ -38,10 +38,10 @@ struct IgpsoParams {
   double aggregation_threshold = 1e-6;
   double eq26_scale = 0.5;  ///< z = p_b (1 + scale mu), mu ~ N(0, 1) (paper: 0.5)
   std::uint64_t seed = 1;
-  int threads = 0;  ///< <= 0: all cores
+  int threads = 0;  ///< 0: all cores
 };
 
-/// Checks ranges and that keep + cross + mutation = 1.
+/// Checks the ranges docs/optimize-format.md gives and that keep + cross + mutation = 1.
 /// @throws InputError naming the parameter
 void validate(const IgpsoParams& p);
 
