@@ -147,6 +147,14 @@ void check_after_backslash(const std::string& text, std::size_t i, const std::st
 
 }  // namespace
 
+// The most parts a dotted key may have. pgaccs's deepest has 4 (vehicle.motor.loss_model.kind);
+// toml++ 3.3 recurses once a part and overflows the stack near 30,000 (`[a.a.a...b]`, a crash).
+constexpr int kMaxKeyParts = 64;
+
+[[noreturn]] void fail_deep_key(const std::string& name, const std::string& text, std::size_t i) {
+  fail_at(name, text, i, fmt::format("a key of more than {} dotted parts (no pgaccs key has more than 4)", kMaxKeyParts));
+}
+
 // A [table] or [[array]] header from its '[' at `i`: its name may hold only bare-key characters,
 // dots, spaces and quoted parts (toml++ 3.3 reaches an assertion on `[@[`).
 // Returns the index of the header's last ']', or npos when it is not closed on its line (toml++
@@ -155,8 +163,10 @@ std::size_t check_table_header(const std::string& text, std::size_t i, const std
   std::size_t j = i + 1;
   const bool array = j < text.size() && text[j] == '[';
   if (array) ++j;
+  int dots = 0;
   for (; j < text.size() && text[j] != ']' && text[j] != '\n'; ++j) {
     const char c = text[j];
+    if (c == '.' && ++dots >= kMaxKeyParts) fail_deep_key(name, text, j);
     if (c == '"' || c == '\'') {
       const std::size_t end = text.find_first_of(std::string(1, c) + "\n", j + 1);
       if (end == std::string::npos || text[end] != c) fail_at(name, text, j, "an unclosed quoted key in a [table] header");
@@ -179,6 +189,7 @@ void check_toml_text(const std::string& text, const std::string& name) {
   std::string open;        // the brackets open outside strings, innermost last: a closer must match
   char previous = '\n';    // the last character outside strings and spaces
   bool assigned = false;   // this line already has its '=' (outside brackets)
+  int key_dots = 0;        // the dots of this line's key so far
   std::size_t bare_value_at = std::string::npos;  // where the bare value being read began
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -224,10 +235,14 @@ void check_toml_text(const std::string& text, const std::string& name) {
     if (c == '\n') {
       line_start = true;
       previous = '\n';
-      if (depth == 0) assigned = false;
+      if (depth == 0) {
+        assigned = false;
+        key_dots = 0;
+      }
       continue;
     }
     if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '.' && !assigned && depth == 0 && ++key_dots >= kMaxKeyParts) fail_deep_key(name, text, i);
     if (static_cast<unsigned char>(c) >= 0x80) {
       fail_at(name, text, i, "a non-ASCII character outside a string or comment (keys and values are ASCII)");
     }

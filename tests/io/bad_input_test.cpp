@@ -136,6 +136,23 @@ TEST_F(BadInput, MotorMapMustBeAFullGrid) {
   EXPECT_NE(e.find("full grid"), std::string::npos) << e;
 }
 
+// A header or key of 100,000 dotted parts overflowed the stack inside toml++ 3.3 (exit 139), in a
+// scenario, sweep, optimisation or vehicle file alike; it is refused before the parser sees it.
+TEST_F(BadInput, AKeyTooDeepForTheParserIsRefusedNotACrash) {
+  std::string parts;
+  for (int k = 0; k < 100000; ++k) parts += "a.";
+  for (const std::string& text : {"[" + parts + "b]\n", "[[" + parts + "b]]\n", parts + "b = 1\n", "[\"q\"." + parts + "b]\n"}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("s.toml:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("a key of more than 64 dotted parts"), std::string::npos) << e;
+  }
+  std::string most;  // 64 parts: read as any key is (and refused as unknown)
+  for (int k = 0; k < 63; ++k) most += "a.";
+  EXPECT_NE(error_of("[" + most + "b]\n").find("unknown key 'a'"), std::string::npos);
+  const std::string path = write("deep.toml", "[" + parts + "b]\n");
+  EXPECT_EQ(test::run_cli_argv({"run", path, "--out", (dir_ / "out").string()}), 2);
+}
+
 TEST_F(BadInput, CliExitsWithTwoAndLeavesNoOutput) {
   const std::string path = write("s.toml", kStop + "[vehicle]\nmass_kg = -1\n");
   const fs::path out = dir_ / "out";
