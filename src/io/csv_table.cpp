@@ -68,6 +68,11 @@ CsvTextTable read_csv_text_table(const std::string& path) {
           }
         }
       }
+      // A file written with ';' or tabs (a spreadsheet's export in many locales) reads as one column.
+      if (cells.size() == 1 && cells[0].find_first_of(";\t") != std::string::npos) {
+        throw InputError(fmt::format("{}:{}: the header '{}' is one column: cells are separated by commas", path, line_no,
+                                     printable(cells[0])));
+      }
       t.header = std::move(cells);
       continue;
     }
