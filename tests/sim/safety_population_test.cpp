@@ -381,6 +381,40 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityWhenTheSystemEngagesLateOrIsOff
   EXPECT_GT(inside, n / 2);
 }
 
+// The random scenarios in dense traffic: the `gentle` or `hard_brake` class's lead with two to four
+// more cars cutting in, each at 2-30 s, 5-60 m ahead of the ego, at 0.5-1.1 times the ego's starting
+// speed; half of them brake after 0.5-6 s (to 0-70 % of their speed at 1-5 m/s^2), half leave the
+// lane 3-15 s after they came (a class alone has at most two cars, one cutting in once). The
+// nearest car ahead changes again and again, in any order. Inside the authority none may touch. CI
+// runs PGACCS_TRAFFIC_MANEUVERS (default 270); the documented longer run is
+// PGACCS_TRAFFIC_MANEUVERS=27000.
+TEST(RandomManeuvers, NoContactInsideTheAuthorityInDenseTraffic) {
+  const int n = test::population_size("PGACCS_TRAFFIC_MANEUVERS", 270);
+  std::mt19937_64 rng(7171);
+  const int inside = expect_no_contact_inside(n, [&](int i) {
+    std::string toml = random_maneuver_toml(71, static_cast<std::uint64_t>(i), {"gentle", "hard_brake"});
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(toml, m, std::regex("\\[start\\]\nspeed_kmh = ([0-9.]+)")));
+    const double v0_kmh = std::stod(m[1]);
+    const int cars = 2 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < cars; ++k) {
+      const double t_in = test::uniform(rng, 2.0, 30.0), v_kmh = v0_kmh * test::uniform(rng, 0.5, 1.1);
+      std::string profile = fmt::format("[[0, {:.3f}]", v_kmh);
+      if (test::uniform(rng, 0.0, 1.0) < 0.5) {
+        const double t_brake = t_in + test::uniform(rng, 0.5, 6.0), v_end = v_kmh * test::uniform(rng, 0.0, 0.7);
+        const double ramp_s = std::max(0.01, kmh_to_mps(v_kmh - v_end) / test::uniform(rng, 1.0, 5.0));
+        profile += fmt::format(", [{:.3f}, {:.3f}], [{:.3f}, {:.3f}]", t_brake, v_kmh, t_brake + ramp_s, v_end);
+      }
+      toml += fmt::format("\n[[traffic]]\nname = \"cutter_{}\"\ngap_m = {:.3f}\nentry_time_s = {:.3f}\nspeed_profile_kmh = {}]\n",
+                          k, test::uniform(rng, 5.0, 60.0), t_in, profile);
+      if (test::uniform(rng, 0.0, 1.0) < 0.5) toml += fmt::format("exit_time_s = {:.3f}\n", t_in + test::uniform(rng, 3.0, 15.0));
+    }
+    return std::pair{load_scenario_text(toml, "traffic.toml", repo_path("scenarios")).scenario, toml};
+  });
+  RecordProperty("inside", inside);
+  EXPECT_GT(inside, n / 4);
+}
+
 // Regressions (found by the population above): a system that engages late was judged as if it had
 // had the car all along. Scenario 1 of seed 41 coasts into a lead that braked to a stop at 6.8 s,
 // before the system engages at 7.3 s; scenario 923 engages while the lead is hidden from the radar,
