@@ -16,6 +16,7 @@
 #include "pgaccs/io/errors.h"
 #include "pgaccs/io/optimize_file.h"
 #include "pgaccs/io/output.h"
+#include "pgaccs/io/provenance.h"
 #include "pgaccs/io/scenario_file.h"
 #include "pgaccs/io/sweep_file.h"
 #include "pgaccs/io/toml_edit.h"
@@ -81,13 +82,14 @@ py::dict trace_dict(const std::vector<TraceRow>& t) {
   return d;
 }
 
-// Exceptions from bad input become ValueError with the same message.
+// Exceptions from bad input become ValueError with the same message (a file name that is not
+// UTF-8 in it as \xHH: Python's str would otherwise lose the whole message).
 template <typename F>
 auto guarded(F f) {
   try {
     return f();
   } catch (const InputError& e) {
-    throw py::value_error(e.what());
+    throw py::value_error(escape_invalid_utf8(e.what()));
   }
 }
 
@@ -166,6 +168,13 @@ PYBIND11_MODULE(_pgaccs, m) {
             return 0;
           });
         });
+  // The output directory's rules (refuse an earlier run's results without --force, list what was
+  // written) for the commands Python writes (`plot`, `compare`), as every C++ command has them.
+  py::class_<OutputDirectory>(m, "_OutputDirectory");
+  m.def("_prepare_output_directory", [](const std::string& dir, bool force) {
+          return guarded([&] { return prepare_output_directory(dir, force); });
+        });
+  m.def("_finish_output_directory", [](const OutputDirectory& out) { finish_output_directory(out); });
   m.def("_prepare_sweep_output", [](const SweepSpec& s, const std::string& dir, bool force) {
           guarded([&] {
             (void)prepare_sweep_directory(s, dir, force);

@@ -12,22 +12,18 @@ import sys
 
 import numpy as np
 
-from . import plots, read_trace
+from . import _pgaccs, plots, read_trace
 from ._errors import InputError, read_json, run_main, shown
 
 # The trace columns the figures draw.
 _COLUMNS = ("t_s", "v_kmh", "lead_detected", "lead_v_kmh", "gap_m", "soc", "motor_torque_Nm", "battery_power_W",
             "png_state")
 
-_FORCE_NOTE = "add --force to replace them, or choose another --out"
-
-
-def _prepare(out, force, names):
-    # Called only once the inputs are read: a bad run directory leaves nothing behind.
-    earlier = [n for n in names if os.path.exists(os.path.join(out, n))]
-    if earlier and not force:
-        raise InputError(f"output directory {shown(out)}: holds earlier results ({earlier[0]}); {_FORCE_NOTE}")
-    os.makedirs(out, exist_ok=True)
+def _prepare(out, force):
+    # Called only once the inputs are read: a bad run directory leaves nothing behind. The rules of
+    # every command's --out (io/output.h): a directory holding an earlier run's results (of any
+    # command) is refused unless --force, which replaces them.
+    return _pgaccs._prepare_output_directory(os.fsencode(out), force)  # bytes: any name, UTF-8 or not
 
 
 def _load_run(d):
@@ -153,14 +149,16 @@ def plot(run_dir, out, force=False):
     and out/run.svg (a string: out/platoon.png and .svg)."""
     if os.path.exists(os.path.join(run_dir, "platoon.csv")):
         fig = _platoon_figure(run_dir)
-        _prepare(out, force, ["platoon.png", "platoon.svg"])
+        written = _prepare(out, force)
         plots.save(fig, os.path.join(out, "platoon"))
+        _pgaccs._finish_output_directory(written)
         return os.path.join(out, "platoon.png")
     traces, summary = _load_run(run_dir)
-    _prepare(out, force, ["run.png", "run.svg"])
+    written = _prepare(out, force)
     fig = _figure(traces)
     fig.suptitle(_label(run_dir, summary))
     plots.save(fig, os.path.join(out, "run"))
+    _pgaccs._finish_output_directory(written)
     return os.path.join(out, "run.png")
 
 
@@ -182,7 +180,7 @@ def compare(dir_a, dir_b, out, force=False):
     of the two summaries, B - A and percent) and overlaid traces; returns the table's rows."""
     (traces_a, sa), (traces_b, sb) = _load_run(dir_a), _load_run(dir_b)
     (ta, label_a), (tb, label_b) = traces_a[0], traces_b[0]
-    _prepare(out, force, ["comparison.csv", "comparison.png", "comparison.svg"])
+    written = _prepare(out, force)
     a, b = _scalars(sa), _scalars(sb)
     rows = []
     for k in sorted(set(a) | set(b)):
@@ -200,6 +198,7 @@ def compare(dir_a, dir_b, out, force=False):
     os.replace(tmp, path)
     fig = _figure([(ta, "A: " + label_a), (tb, "B: " + label_b)])
     plots.save(fig, os.path.join(out, "comparison"))
+    _pgaccs._finish_output_directory(written)
     return rows
 
 

@@ -297,6 +297,9 @@ def test_a_non_utf8_folder_plots_and_its_provenance_is_escaped(tmp_path):
     r = subprocess.run([os.fsencode(CLI), b"plot", d], capture_output=True)
     assert r.returncode == 0, r.stderr
     assert os.path.exists(os.path.join(d, b"figures", b"run.png"))
+    # Refused (the run's own folder), with the name in the message as \xHH (the message was lost).
+    r = subprocess.run([os.fsencode(CLI), b"plot", d, b"--out", d], capture_output=True)
+    assert r.returncode == 2 and b"\\xFF\\xFE: holds the results of an earlier run" in r.stderr, r.stderr
 
 
 def test_plot_and_compare_errors_are_one_line_exit_two_and_write_nothing(tmp_path):
@@ -311,6 +314,23 @@ def test_plot_and_compare_errors_are_one_line_exit_two_and_write_nothing(tmp_pat
     r = subprocess.run([CLI, "plot", str(run_dir)], capture_output=True, text=True)
     assert r.returncode == 2 and "summary.json" in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
     assert not (run_dir / "figures").exists()
+
+
+def test_plot_and_compare_keep_the_out_rules_of_every_command(tmp_path):
+    """--out holding an earlier run's results (of any command) is refused without --force: a
+    comparison written into a run's own folder mixed the two (it was written there, exit 0)."""
+    run_dir = tmp_path / "run"
+    subprocess.run([CLI, "run", scenario("a2_cut_in"), "--out", str(run_dir), "-q"], check=True)
+    for args in (["compare", str(run_dir), str(run_dir), "--out", str(run_dir)], ["plot", str(run_dir), "--out", str(run_dir)]):
+        r = subprocess.run([CLI, *args], capture_output=True, text=True)
+        assert r.returncode == 2 and "holds the results of an earlier run (summary.json and 1 more)" in r.stderr, r.stderr
+        assert sorted(os.listdir(run_dir)) == [".pgaccs-outputs", "summary.json", "trace.csv"]
+    cmp = tmp_path / "cmp"
+    assert subprocess.run([CLI, "compare", str(run_dir), str(run_dir), "--out", str(cmp), "-q"]).returncode == 0
+    assert (cmp / ".pgaccs-outputs").read_text().split() == ["comparison.csv", "comparison.png", "comparison.svg"]
+    r = subprocess.run([CLI, "run", scenario("a2_cut_in"), "--out", str(cmp), "-q"], capture_output=True, text=True)
+    assert r.returncode == 2 and "comparison.csv" in r.stderr  # a comparison's folder is an earlier run's too
+    assert subprocess.run([CLI, "compare", str(run_dir), str(run_dir), "--out", str(cmp), "-q", "--force"]).returncode == 0
 
 
 def test_compare_reads_an_optimisation_folder(tmp_path):

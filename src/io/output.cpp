@@ -82,10 +82,12 @@ OutputDirectory prepare_output_directory(const std::string& dir, bool force) {
   if (fs::is_directory(d, ec)) {
     const std::vector<fs::path> earlier = earlier_results(d);
     if (!earlier.empty() && !force) {
+      // The results by name (the list of them is not one).
+      const std::size_t files = earlier.size() - (earlier.back().filename() == kManifest ? 1 : 0);
       throw InputError(fmt::format("output directory {}: holds the results of an earlier run ({}{}); add --force to "
                                    "replace them, or choose another --out",
                                    d.string(), fs::relative(earlier.front(), d).string(),
-                                   earlier.size() > 1 ? fmt::format(" and {} more", earlier.size() - 1) : ""));
+                                   files > 1 ? fmt::format(" and {} more", files - 1) : ""));
     }
     for (const fs::path& p : earlier) fs::remove(p, ec);
   }
