@@ -69,6 +69,23 @@ TEST(Physics, EnergyBalanceClosesOverAWholeNedc) {
   }
 }
 
+// Found by the random cars (python/tests/test_random_vehicles.py): a car coasting down from speed on
+// an empty pack. Its books hold hundreds of kJ of kinetic energy and brake heat and no pack energy
+// at all; the residual was their round-off read against 1 J (2.6e-5 for a 46 t car at 381 km/h),
+// and now against the ledger's largest term.
+TEST(Physics, TheResidualOfACarCoastingDownOnAnEmptyPackIsRoundOff) {
+  Scenario s = cruise_scenario(40.0, 60.0);
+  s.initial_speed_mps = kmh_to_mps(150.0);
+  s.initial_soc = 0.0;
+  s.vehicle.brakes.strategy = BrakeStrategy::HydraulicOnly;  // no regen either: the pack does nothing
+  const Summary r = simulate(s, RunOptions::summary_only()).summary;
+  const EnergyLedger& e = r.energy;
+  EXPECT_EQ(e.battery_chemical_J, 0.0);
+  EXPECT_GT(e.kinetic_start_J, 1e6);
+  EXPECT_NEAR(e.kinetic_start_J - e.kinetic_end_J, e.roll_J + e.aero_J + e.hydraulic_J, 1e-9 * e.kinetic_start_J);
+  EXPECT_LT(std::abs(r.energy_balance_residual()), 1e-12);
+}
+
 TEST(Physics, LimitsHoldOnEveryStep) {
   for (const Scenario& s : {nedc_scenario(), shipped("a1_lead_accelerates"), shipped("a2_cut_in")}) {
     const RunResult r = simulate(s);

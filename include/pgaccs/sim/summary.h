@@ -95,7 +95,7 @@ struct Summary {
   [[nodiscard]] double battery_Wh_per_km() const noexcept {
     return distance_m > 0.0 ? energy.battery_chemical_J / 3.6 / distance_m : 0.0;
   }
-  /// Relative closure of the energy books.
+  /// Closure of the energy books: (chemical - sinks) over the largest term of the ledger (at least 1 J).
   [[nodiscard]] double energy_balance_residual() const noexcept;
 };
 
