@@ -11,7 +11,7 @@ import re
 import pytest
 
 import pgaccs
-from test_documented_ranges import INTERVAL, NUM, interval, own_range_refusal
+from test_documented_ranges import INTERVAL, NUM, ends, interval, own_range_refusal
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TRIP = os.path.join(ROOT, "scenarios", "c_png_trip.toml")
@@ -82,17 +82,8 @@ def optimize_text(section, key, value, pair):
     return text
 
 
-CASES = []
-for section, key, (lo, hi, lo_in, hi_in), pair in RANGES:
-    for end, inclusive, side in ((lo, lo_in, -1.0), (hi, hi_in, 1.0)):
-        if math.isinf(end):
-            continue
-        step = 1.0 if key in INTEGERS else max(abs(end), 1.0) * 1e-6
-        outside = end + side * step if inclusive else end
-        inside = end if inclusive else end - side * step
-        for value, allowed in ((outside, False), (inside, True)):
-            CASES.append(pytest.param(section, key, value, allowed, (lo, hi, lo_in, hi_in), pair,
-                                      id=f"{section}.{key}={value!r}"))
+CASES = [pytest.param(section, key, value, allowed, documented, pair, id=f"{section}.{key}={value!r}")
+         for section, key, documented, pair in RANGES for value, allowed in ends(documented, key in INTEGERS)]
 
 
 def test_the_doc_gives_a_range_for_every_number_of_the_file():

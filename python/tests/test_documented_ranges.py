@@ -145,17 +145,23 @@ def own_range_refusal(error, key):
     return re.search(r"\b" + re.escape(key) + r"(\[\d+\])? = \S+ must be (in [\[(]|[<>]=? " + NUM + r"$)", error)
 
 
-CASES = []
-for section, key, (lo, hi, lo_in, hi_in), line, kind in RANGES:
+def ends(documented, whole):
+    """(value, allowed) at each finite end of an interval: just past it (1e-6 of the end, or 1 for
+    a count) and just inside it (the end itself where it belongs to the interval)."""
+    lo, hi, lo_in, hi_in = documented
     for end, inclusive, side in ((lo, lo_in, -1.0), (hi, hi_in, 1.0)):
         if math.isinf(end):
             continue
-        step = 1.0 if key in INTEGERS else max(abs(end), 1.0) * 1e-6
-        outside = end + side * step if inclusive else end
-        inside = end if inclusive else end - side * step
-        for value, allowed in ((outside, False), (inside, True)):
-            name = f"{section}.{key}" + (f"({kind})" if kind else "") + f"={value!r}"
-            CASES.append(pytest.param(section, key, kind, value, allowed, (lo, hi, lo_in, hi_in), id=name))
+        step = 1.0 if whole else max(abs(end), 1.0) * 1e-6
+        yield (end + side * step if inclusive else end), False
+        yield (end if inclusive else end - side * step), True
+
+
+CASES = []
+for section, key, documented, line, kind in RANGES:
+    for value, allowed in ends(documented, key in INTEGERS):
+        name = f"{section}.{key}" + (f"({kind})" if kind else "") + f"={value!r}"
+        CASES.append(pytest.param(section, key, kind, value, allowed, documented, id=name))
 
 
 def test_the_doc_gives_the_ranges_of_the_keys_users_set_most():
