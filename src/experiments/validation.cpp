@@ -48,6 +48,14 @@ std::vector<ValidationReferencePoint> load_validation_reference(const std::strin
       throw InputError(fmt::format("{}: column 'wall_Wh_per_mi' = {} must be in (10, 5000) Wh/mi", t.where(r),
                                    p.wall_Wh_per_mi));
     }
+    // One measured value a point: a second would be judged as another point (the repeats of a test
+    // are averaged into one row, as tools/make_epa_fleet.py does).
+    for (std::size_t q = 0; q < points.size(); ++q) {
+      if (points[q].vehicle == p.vehicle && points[q].cycle == p.cycle) {
+        throw InputError(fmt::format("{}: {} on {} is given twice (also at line {}); average repeat tests into one row",
+                                     t.where(r), p.vehicle, p.cycle, t.line_numbers[q]));
+      }
+    }
     p.source = fmt::format("{} row {}", fs::path(path).filename().string(), t.rows[r][row]);
     if (groups >= 0 && !t.rows[r][static_cast<std::size_t>(groups)].empty()) {
       const std::string& text = t.rows[r][static_cast<std::size_t>(groups)];

@@ -204,6 +204,10 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
   const std::string scen = src + "/scenarios/a1_lead_accelerates.toml", opt = src + "/experiments/c_png_igpso.toml";
   const std::string sweep = src + "/experiments/sweeps/cc_speed_mass.toml";
   // A swarm optimize runs, and pagmo2's SGA cannot (it pairs its population).
+  // One point measured twice: each would be judged as a point of its own.
+  const std::string twice = (work / "twice.csv").string();
+  std::ofstream(twice) << "vehicle,cycle,wall_Wh_per_mi,source_row\ntesla_model3_rwd_2022,UDDS,200,1\n"
+                          "tesla_model3_rwd_2022,UDDS,210,2\n";
   const std::string odd_swarm = (work / "odd_swarm.toml").string();
   std::ofstream(odd_swarm) << "scenario = \"" << src << "/scenarios/c_png_trip.toml\"\n[igpso]\nswarm_size = 5\n";
   const struct {
@@ -252,6 +256,7 @@ TEST(CliOptions, BadValuesExitTwoWithOneLine) {
       {"validate --max-mean-abs-error -1", "--max-mean-abs-error"},
       {"validate --dt 5", "--dt"},
       {"validate --vehicle no_such_car", "no_such_car"},
+      {"validate --reference " + twice, "twice.csv:3: tesla_model3_rwd_2022 on UDDS is given twice (also at line 2)"},
       {"sweep no_such_sweep.toml", "no_such_sweep.toml"},
       {"sweep " + sweep + " --threads -1", "--threads"},
       {"sweep " + sweep + " --batch 0", "--batch"},
