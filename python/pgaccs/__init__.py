@@ -339,6 +339,10 @@ def sweep(spec: str, out: str, client=None, batch: int = 32, force: bool = False
     is installed, else its path. Resumes an interrupted sweep of the same file."""
     from .sweep_runner import run_sweep
 
+    # The CLI's ranges (docs/cli.md): --threads 0..4096, --batch 1..100000.
+    for name, value, lo, hi in (("threads", threads, 0, 4096), ("batch", batch, 1, 100000)):
+        if not isinstance(value, int) or isinstance(value, bool) or not lo <= value <= hi:
+            raise ValueError(f"{name} = {value!r} must be a whole number in [{lo}, {hi}]")
     return run_sweep(spec, out, client=client, batch=batch, force=force, threads=threads)
 
 
@@ -351,8 +355,11 @@ def read_trace(path: str) -> Dict[str, np.ndarray]:
     # numpy's C reader (loadtxt), numbers and text apart: genfromtxt took two thirds of the report.
     numeric = [k for k, name in enumerate(header) if name not in text_columns]
     text = [k for k, name in enumerate(header) if name in text_columns]
-    numbers = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, dtype=float, ndmin=2, encoding="utf-8")
-    words = np.loadtxt(path, delimiter=",", skiprows=1, usecols=text, dtype=str, ndmin=2, encoding="utf-8") if text else None
+    try:
+        numbers = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, dtype=float, ndmin=2, encoding="utf-8")
+        words = np.loadtxt(path, delimiter=",", skiprows=1, usecols=text, dtype=str, ndmin=2, encoding="utf-8") if text else None
+    except ValueError as e:  # a row cut short (a run killed while writing, a file copied in part), or not numbers
+        raise ValueError(f"{path}: not a whole trace of {len(header)} columns ({e})") from None
     out = {header[k]: numbers[:, i] for i, k in enumerate(numeric)}
     for i, k in enumerate(text):
         out[header[k]] = words[:, i]

@@ -157,6 +157,20 @@ def test_run_and_read_trace_agree_on_types_and_give_dataframes(tmp_path):
     assert pgaccs.to_dataframe(t)["v_kmh"].iloc[-1] == pytest.approx(r.trace["v_kmh"][-1], abs=1e-5)
 
 
+def test_a_trace_cut_short_is_named_and_sweep_settings_keep_the_clis_ranges(tmp_path):
+    subprocess.run([CLI, "run", scenario("a2_cut_in"), "--out", str(tmp_path / "a2"), "-q"], check=True)
+    cut = tmp_path / "cut.csv"
+    cut.write_bytes((tmp_path / "a2" / "trace.csv").read_bytes()[:5000])  # a copy stopped mid-row
+    with pytest.raises(ValueError, match=r"cut.csv: not a whole trace of \d+ columns"):
+        pgaccs.read_trace(str(cut))
+    spec = os.path.join(ROOT, "experiments", "sweeps", "cycles_soc.toml")
+    for settings, message in ((dict(threads=-1), r"threads = -1 must be a whole number in \[0, 4096\]"),
+                              (dict(batch=0), r"batch = 0 must be a whole number in \[1, 100000\]")):
+        with pytest.raises(ValueError, match=message):
+            pgaccs.sweep(spec, str(tmp_path / "sweep"), **settings)
+    assert not (tmp_path / "sweep").exists()
+
+
 def test_a_nan_from_a_python_fitness_is_an_error():
     with pytest.raises(ValueError, match="finite"):
         pgaccs.igpso(lambda x: float("nan"), [0], [1], swarm_size=4, iterations=2)
