@@ -415,6 +415,39 @@ TEST(RandomManeuvers, NoContactInsideTheAuthorityInDenseTraffic) {
   EXPECT_GT(inside, n / 4);
 }
 
+// The claim's scope is the default ACC. The paper's controller stays selectable (A1 and A2 use it),
+// and on the random scenarios its parts touch inside the authority: Table II's hand-over keeps
+// cruising toward a much slower lead, and the CTH law has no braking profile (docs/safety.md). The
+// ISO 15622 authority turned off alone keeps the claim: the classification then uses the PI's limits.
+// CI runs PGACCS_PAPER_MANEUVERS (default 270 a variant); the documented run is 2700.
+TEST(RandomManeuvers, TheClaimIsTheDefaultAccsAndThePapersControllerTouchesInside) {
+  const int n = test::population_size("PGACCS_PAPER_MANEUVERS", 270);
+  const std::pair<const char*, const char*> variants[] = {
+      {"iso15622_off", "[controller.acc_authority]\niso15622 = false\n"},
+      {"paper_table_ii", "[controller.mode_switch]\nstrategy = \"paper_table_ii\"\n"},
+      {"paper_cth", "[controller.acc]\nlaw = \"paper_cth\"\n"}};
+  std::map<std::string, int> touched;
+  for (const auto& [name, table] : variants) {
+    int inside = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::string toml = random_maneuver_toml(81, static_cast<std::uint64_t>(i)) + "\n" + table;
+      KinematicThreat threat;
+      const VariantOutcome bare =
+          run_bare_classified(load_scenario_text(toml, "paper.toml", repo_path("scenarios")).scenario, threat);
+      if (!threat.inside()) continue;
+      ++inside;
+      touched[name] += bare.contact;
+    }
+    RecordProperty(std::string(name) + "_inside", inside);
+    RecordProperty(std::string(name) + "_touched", touched[name]);
+  }
+  EXPECT_EQ(touched["iso15622_off"], 0);
+  if (n >= 270) {  // (the sanitizers' sample is too small to hold the paper's contacts)
+    EXPECT_GT(touched["paper_table_ii"], 0);
+    EXPECT_GT(touched["paper_cth"], 0);
+  }
+}
+
 // Regressions (found by the population above): a system that engages late was judged as if it had
 // had the car all along. Scenario 1 of seed 41 coasts into a lead that braked to a stop at 6.8 s,
 // before the system engages at 7.3 s; scenario 923 engages while the lead is hidden from the radar,
