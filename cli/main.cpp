@@ -789,7 +789,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "error: {} (pgaccs {} --help)\n", e.what(), argc > 1 ? argv[1] : "");
+    // The command's help when one was named (and is one), else the program's.
+    const bool named_command = argc > 1 && std::find(kCommands.begin(), kCommands.end(), argv[1]) != kCommands.end();
+    fmt::print(stderr, "error: {} (pgaccs {}--help)\n", e.what(), named_command ? std::string(argv[1]) + " " : "");
     return kExitBadInput;
   }
 
