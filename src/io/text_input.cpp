@@ -145,8 +145,6 @@ void check_after_backslash(const std::string& text, std::size_t i, const std::st
   }
 }
 
-}  // namespace
-
 // The most parts a dotted key may have. pgaccs's deepest has 4 (vehicle.motor.loss_model.kind);
 // toml++ 3.3 recurses once a part and overflows the stack near 30,000 (`[a.a.a...b]`, a crash).
 constexpr int kMaxKeyParts = 64;
@@ -154,6 +152,8 @@ constexpr int kMaxKeyParts = 64;
 [[noreturn]] void fail_deep_key(const std::string& name, const std::string& text, std::size_t i) {
   fail_at(name, text, i, fmt::format("a key of more than {} dotted parts (no pgaccs key has more than 4)", kMaxKeyParts));
 }
+
+}  // namespace
 
 // A [table] or [[array]] header from its '[' at `i`: its name may hold only bare-key characters,
 // dots, spaces and quoted parts (toml++ 3.3 reaches an assertion on `[@[`).

@@ -12,9 +12,8 @@
 namespace pgaccs {
 
 namespace {
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-}  // namespace
-namespace {
 
 struct Particle {
   Point x, v, best_x;
