@@ -331,10 +331,6 @@ PYBIND11_MODULE(_pgaccs, m) {
 
   m.def("_igpso", [](py::object fitness, const Point& lower, const Point& upper, const IgpsoParams& p) {
           Box box{lower, upper};
-          guarded([&] {
-            validate(p);  // as given: a Python fitness then runs on one thread whatever `threads` says
-            return 0;
-          });
           IgpsoResult r;
           if (py::isinstance<Fitness>(fitness)) {
             const Fitness f = fitness.cast<Fitness>();
@@ -343,7 +339,12 @@ PYBIND11_MODULE(_pgaccs, m) {
               return igpso_minimize(f, box, p);
             });
           } else {
-            // A Python fitness runs on this thread only: the GIL would serialise it anyway.
+            // A Python fitness runs on this thread only: the GIL would serialise it anyway. (The
+            // settings are checked as given first: `threads` too, which this run then overrides.)
+            guarded([&] {
+              validate(p);
+              return 0;
+            });
             IgpsoParams one = p;
             one.threads = 1;
             const Fitness f = [&fitness](const Point& x) { return fitness(x).cast<double>(); };

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "pgaccs/io/errors.h"
 #include "pgaccs/io/scenario_file.h"
@@ -34,8 +35,8 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
   c.report_trip = trip.scenario;
 
   TomlSection search = top.section("search");
-  const auto pulse = search.numbers("pulse_accel_mps2", {0.0, 2.0}, Range::closed(0.0, 10.0), 2);
-  const auto glide = search.numbers("glide_accel_mps2", {-2.0, 0.0}, Range::closed(-10.0, 0.0), 2);
+  const auto pulse = search.numbers("pulse_accel_mps2", {0.0, 2.0}, Range::closed(0.0, kPulseAccelMax_mps2), 2);
+  const auto glide = search.numbers("glide_accel_mps2", {-2.0, 0.0}, Range::closed(kGlideAccelMin_mps2, 0.0), 2);
   for (const auto& [key, v] : {std::pair{"pulse_accel_mps2", pulse}, {"glide_accel_mps2", glide}}) {
     if (v.size() != 2 || !(v[1] > v[0])) search.fail(key, "must be [lower, upper] with upper > lower");
   }
@@ -58,35 +59,41 @@ OptimizeConfig load_optimize_table(const toml::table& root, const std::string& p
 
   TomlSection ig = top.section("igpso");
   IgpsoParams& p = c.igpso;
-  p.swarm_size = ig.integer("swarm_size", p.swarm_size, 2, 100000);
+  // Read as numbers of their type; their ranges are validate(IgpsoParams)'s, the one list.
+  constexpr int kAnyInt = std::numeric_limits<int>::max();
+  p.swarm_size = ig.integer("swarm_size", p.swarm_size, -kAnyInt, kAnyInt);
+  p.iterations = ig.integer("iterations", p.iterations, -kAnyInt, kAnyInt);
+  p.keep_probability = ig.number("keep_probability", p.keep_probability, Range::any());
+  p.cross_probability = ig.number("cross_probability", p.cross_probability, Range::any());
+  p.mutation_probability = ig.number("mutation_probability", p.mutation_probability, Range::any());
+  p.inertia_w = ig.number("inertia_w", p.inertia_w, Range::any());
+  p.cognitive_c1 = ig.number("cognitive_c1", p.cognitive_c1, Range::any());
+  p.social_c2 = ig.number("social_c2", p.social_c2, Range::any());
+  p.velocity_max_fraction = ig.number("velocity_max_fraction", p.velocity_max_fraction, Range::any());
+  p.ga_mutation_sigma_fraction = ig.number("ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction, Range::any());
+  p.aggregation_threshold = ig.number("aggregation_threshold", p.aggregation_threshold, Range::any());
+  p.eq26_scale = ig.number("eq26_scale", p.eq26_scale, Range::any());
+  const long long seed = ig.integer64("seed", static_cast<long long>(p.seed), std::numeric_limits<long long>::min(),
+                                      std::numeric_limits<long long>::max());
+  p.threads = ig.integer("threads", p.threads, -kAnyInt, kAnyInt);
+  try {
+    check_igpso_setting("seed", static_cast<double>(seed));  // before the cast to unsigned
+    p.seed = static_cast<std::uint64_t>(seed);
+    validate(p);
+  } catch (const IgpsoSettingError& e) {
+    ig.fail(e.key(), e.problem());
+  }
   if (use == OptimizeUse::Baselines && (p.swarm_size < kPagmoMinPopulation || p.swarm_size % 2 != 0)) {
     ig.fail("swarm_size", fmt::format("= {} cannot be the baselines' population (each pagmo2 algorithm's): DE and CMA-ES need "
                                       "at least {}, and SGA's SBX crossover pairs its members (allowed: an even number in "
                                       "[{}, 100000])",
                                       p.swarm_size, kPagmoMinPopulation, kPagmoMinPopulation + 1));
   }
-  p.iterations = ig.integer("iterations", p.iterations, 1, 1000000);
-  p.keep_probability = ig.number("keep_probability", p.keep_probability, Range::closed(0.0, 1.0));
-  p.cross_probability = ig.number("cross_probability", p.cross_probability, Range::closed(0.0, 1.0));
-  p.mutation_probability = ig.number("mutation_probability", p.mutation_probability, Range::closed(0.0, 1.0));
-  p.inertia_w = ig.number("inertia_w", p.inertia_w, Range::closed(0.0, 2.0));
-  p.cognitive_c1 = ig.number("cognitive_c1", p.cognitive_c1, Range::closed(0.0, 4.0));
-  p.social_c2 = ig.number("social_c2", p.social_c2, Range::closed(0.0, 4.0));
-  p.velocity_max_fraction = ig.number("velocity_max_fraction", p.velocity_max_fraction, Range::left_open(0.0, 1.0));
-  p.ga_mutation_sigma_fraction = ig.number("ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction, Range::non_negative());
-  p.aggregation_threshold = ig.number("aggregation_threshold", p.aggregation_threshold, Range::non_negative());
-  p.eq26_scale = ig.number("eq26_scale", p.eq26_scale, Range::non_negative());
-  p.seed = static_cast<std::uint64_t>(ig.integer("seed", static_cast<int>(p.seed), 0, 2147483647));
-  p.threads = ig.integer("threads", p.threads, 0, 1024);
-  const double shares = p.keep_probability + p.cross_probability + p.mutation_probability;
-  if (std::abs(shares - 1.0) > 1e-9) {
-    ig.fail("mutation_probability", fmt::format("makes keep + cross + mutation = {}, which must be 1", shares));
-  }
   ig.finish();
 
   TomlSection ex = top.section("experiment");
   if (ex.has("imposed_glide_accel_mps2")) {
-    c.imposed_glide_accel_mps2 = ex.number("imposed_glide_accel_mps2", 0.0, Range::closed(-10.0, 0.0));
+    c.imposed_glide_accel_mps2 = ex.number("imposed_glide_accel_mps2", 0.0, Range::closed(kGlideAccelMin_mps2, 0.0));
   } else {
     ex.accept("imposed_glide_accel_mps2");
   }

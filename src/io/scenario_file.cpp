@@ -589,8 +589,8 @@ void read_controller(TomlSection c, Scenario& s) {
     TomlSection p = c.section("pulse_glide");
     PulseGlideParams& g = ctl.pulse_glide;
     g.band_mps = kmh_to_mps(p.number("band_kmh", mps_to_kmh(g.band_mps), Range::left_open(0.0, 100.0)));
-    g.pulse_accel_mps2 = p.number("pulse_accel_mps2", g.pulse_accel_mps2, Range::closed(0.0, 10.0));
-    g.glide_accel_mps2 = p.number("glide_accel_mps2", g.glide_accel_mps2, Range::closed(-10.0, 0.0));
+    g.pulse_accel_mps2 = p.number("pulse_accel_mps2", g.pulse_accel_mps2, Range::closed(0.0, kPulseAccelMax_mps2));
+    g.glide_accel_mps2 = p.number("glide_accel_mps2", g.glide_accel_mps2, Range::closed(kGlideAccelMin_mps2, 0.0));
     p.finish();
     if (g.band_mps >= ctl.set_speed_mps && ctl.cruise == CruiseMode::PulseAndGlide) {
       p.fail("band_kmh", fmt::format("= {} must be below set_speed_kmh = {} (the band's bottom must be > 0)",

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
+#include <utility>
 
 #include "pgaccs/io/errors.h"
 
@@ -91,35 +93,57 @@ void pso_step(const IgpsoParams& p, const Box& box, const Point& global_best, st
 
 }  // namespace
 
+IgpsoSettingError::IgpsoSettingError(std::string key, std::string problem)
+    : InputError(fmt::format("igpso.{} {}", key, problem)), key_(std::move(key)), problem_(std::move(problem)) {}
+
+namespace {
+
+// Each numeric setting's range, as docs/optimize-format.md gives it: the one list, for the file
+// loader and for callers that set the fields themselves (Python's igpso()).
+struct SettingRange {
+  const char* key;
+  double lo, hi;
+  bool lo_open = false;
+};
+constexpr SettingRange kSettingRanges[] = {
+    {"swarm_size", 2, 100000},          {"iterations", 1, 1000000},          {"keep_probability", 0, 1},
+    {"cross_probability", 0, 1},        {"mutation_probability", 0, 1},      {"inertia_w", 0, 2},
+    {"cognitive_c1", 0, 4},             {"social_c2", 0, 4},                 {"velocity_max_fraction", 0, 1, true},
+    {"ga_mutation_sigma_fraction", 0, kInf}, {"aggregation_threshold", 0, kInf}, {"eq26_scale", 0, kInf},
+    {"seed", 0, 2147483647},            {"threads", 0, 1024}};
+
+}  // namespace
+
+void check_igpso_setting(const std::string& key, double v) {
+  const auto* r = std::find_if(std::begin(kSettingRanges), std::end(kSettingRanges),
+                               [&](const SettingRange& s) { return key == s.key; });
+  if (r == std::end(kSettingRanges)) throw std::logic_error("check_igpso_setting: no setting " + key);
+  if (std::isfinite(v) && (r->lo_open ? v > r->lo : v >= r->lo) && v <= r->hi) return;
+  throw IgpsoSettingError(key, r->hi == kInf ? fmt::format("= {} must be {} {}", v, r->lo_open ? ">" : ">=", r->lo)
+                                             : fmt::format("= {} must be in {}{}, {}]", v, r->lo_open ? "(" : "[", r->lo, r->hi));
+}
+
 void validate(const IgpsoParams& p) {
-  // The ranges docs/optimize-format.md gives (the file loader's), for callers that set the fields
-  // themselves (Python's igpso()).
-  auto in = [](const char* key, double v, double lo, double hi, bool lo_open = false) {
-    if (!(std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi)) {
-      throw InputError(hi == kInf ? fmt::format("igpso.{} = {} must be {} {}", key, v, lo_open ? ">" : ">=", lo)
-                                  : fmt::format("igpso.{} = {} must be in {}{}, {}]", key, v, lo_open ? "(" : "[", lo, hi));
-    }
-  };
-  in("swarm_size", p.swarm_size, 2, 100000);
-  in("iterations", p.iterations, 1, 1000000);
-  for (auto [k, v] : {std::pair{"keep_probability", p.keep_probability}, {"cross_probability", p.cross_probability},
-                      {"mutation_probability", p.mutation_probability}}) {
-    in(k, v, 0.0, 1.0);
+  for (const auto& [key, v] : {std::pair<const char*, double>{"swarm_size", p.swarm_size},
+                               {"iterations", p.iterations},
+                               {"keep_probability", p.keep_probability},
+                               {"cross_probability", p.cross_probability},
+                               {"mutation_probability", p.mutation_probability},
+                               {"inertia_w", p.inertia_w},
+                               {"cognitive_c1", p.cognitive_c1},
+                               {"social_c2", p.social_c2},
+                               {"velocity_max_fraction", p.velocity_max_fraction},
+                               {"ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction},
+                               {"aggregation_threshold", p.aggregation_threshold},
+                               {"eq26_scale", p.eq26_scale},
+                               {"seed", static_cast<double>(p.seed)},
+                               {"threads", p.threads}}) {
+    check_igpso_setting(key, v);
   }
-  const double sum = p.keep_probability + p.cross_probability + p.mutation_probability;
-  if (std::abs(sum - 1.0) > 1e-9) {
-    throw InputError(fmt::format("igpso: keep_probability + cross_probability + mutation_probability = {} must be 1 "
-                                 "(they share out the swarm in a GA step)", sum));
+  const double shares = p.keep_probability + p.cross_probability + p.mutation_probability;
+  if (std::abs(shares - 1.0) > 1e-9) {  // they share out the swarm in a GA step
+    throw IgpsoSettingError("mutation_probability", fmt::format("makes keep + cross + mutation = {}, which must be 1", shares));
   }
-  in("inertia_w", p.inertia_w, 0.0, 2.0);
-  in("cognitive_c1", p.cognitive_c1, 0.0, 4.0);
-  in("social_c2", p.social_c2, 0.0, 4.0);
-  in("velocity_max_fraction", p.velocity_max_fraction, 0.0, 1.0, true);
-  in("ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction, 0.0, kInf);
-  in("aggregation_threshold", p.aggregation_threshold, 0.0, kInf);
-  in("eq26_scale", p.eq26_scale, 0.0, kInf);
-  in("seed", static_cast<double>(p.seed), 0.0, 2147483647.0);
-  in("threads", p.threads, 0, 1024);
 }
 
 double aggregation_variance(const std::vector<double>& fitness) noexcept {

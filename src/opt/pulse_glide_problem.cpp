@@ -143,11 +143,13 @@ void check_pulse_glide_point(const Point& x) {
   if (x.size() != 2) {
     throw InputError(fmt::format("PnG fitness: a point is [a_x1, a_x2] (2 values), not {} values", x.size()));
   }
-  if (!(x[0] >= 0.0 && x[0] <= 10.0)) {
-    throw InputError(fmt::format("PnG fitness: a_x1 = {} must be in [0, 10] (controller.pulse_glide.pulse_accel_mps2)", x[0]));
+  if (!(x[0] >= 0.0 && x[0] <= kPulseAccelMax_mps2)) {
+    throw InputError(fmt::format("PnG fitness: a_x1 = {} must be in [0, {}] (controller.pulse_glide.pulse_accel_mps2)", x[0],
+                                 kPulseAccelMax_mps2));
   }
-  if (!(x[1] >= -10.0 && x[1] <= 0.0)) {
-    throw InputError(fmt::format("PnG fitness: a_x2 = {} must be in [-10, 0] (controller.pulse_glide.glide_accel_mps2)", x[1]));
+  if (!(x[1] >= kGlideAccelMin_mps2 && x[1] <= 0.0)) {
+    throw InputError(fmt::format("PnG fitness: a_x2 = {} must be in [{}, 0] (controller.pulse_glide.glide_accel_mps2)", x[1],
+                                 kGlideAccelMin_mps2));
   }
 }
 

@@ -13,6 +13,11 @@ namespace pgaccs {
 
 enum class PulseGlidePhase : std::uint8_t { Pulse = 0, Glide = 1 };  ///< paper: 1 glide, 0 pulse
 
+/// The accelerations a pulse and a glide may be given (m/s^2): a scenario's, an optimisation's
+/// search box and imposed glide, and a fitness's point are all held to these.
+inline constexpr double kPulseAccelMax_mps2 = 10.0;   ///< a_x1 in [0, this]
+inline constexpr double kGlideAccelMin_mps2 = -10.0;  ///< a_x2 in [this, 0]
+
 struct PulseGlideParams {
   double band_mps = 5.0 / 3.6;      ///< half-width around V_c (paper: 5 km/h)
   double pulse_accel_mps2 = 0.6122;  ///< a_x1 >= 0 (paper's optimum as default)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pgaccs/io/errors.h"
 #include "pgaccs/opt/search_space.h"
 
 namespace pgaccs {
@@ -41,8 +42,25 @@ struct IgpsoParams {
   int threads = 0;  ///< 0: all cores
 };
 
-/// Checks the ranges docs/optimize-format.md gives and that keep + cross + mutation = 1.
-/// @throws InputError naming the parameter
+/// A setting outside its range (docs/optimize-format.md): which one and what is wrong, so that a
+/// file loader can name the key's line. what() is "igpso.KEY PROBLEM".
+class IgpsoSettingError : public InputError {
+ public:
+  IgpsoSettingError(std::string key, std::string problem);
+  [[nodiscard]] const std::string& key() const noexcept { return key_; }
+  [[nodiscard]] const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::string key_, problem_;
+};
+
+/// The check validate() makes of one numeric setting, by its key (a loader checks a value before
+/// it is cast into its field: a negative seed before it becomes unsigned).
+/// @throws IgpsoSettingError
+void check_igpso_setting(const std::string& key, double value);
+
+/// Checks each setting's range and that keep + cross + mutation = 1.
+/// @throws IgpsoSettingError naming the setting
 void validate(const IgpsoParams& p);
 
 struct IgpsoIteration {
