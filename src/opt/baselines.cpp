@@ -13,21 +13,27 @@
 namespace pgaccs {
 namespace {
 
-// lo, lo + step, ... up to hi, and hi itself where the steps fall short of it.
-std::vector<double> axis(double lo, double hi, double step) {
-  std::vector<double> v;
-  const auto n = static_cast<long>(std::floor((hi - lo) / step + 1e-9));
-  for (long k = 0; k <= n; ++k) v.push_back(lo + static_cast<double>(k) * step);
-  if (hi - v.back() > 1e-9 * step) v.push_back(hi);
-  return v;
+// An axis over [lo, hi]: lo, lo + step, ..., lo + steps x step, and hi itself where the steps fall
+// short of it. Counted without being built, so that a step too fine to run can be refused.
+struct AxisLayout {
+  double steps = 0.0;
+  bool ends_at_hi = false;
+  [[nodiscard]] double points() const noexcept { return steps + 1.0 + (ends_at_hi ? 1.0 : 0.0); }
+};
+
+AxisLayout axis_layout(double lo, double hi, double step) {
+  const double steps = std::floor((hi - lo) / step + 1e-9);
+  if (!(steps < 1e15)) return {steps, false};  // beyond any grid that could run; the tail no longer counts
+  const double last = lo + static_cast<double>(static_cast<long>(steps)) * step;
+  return {steps, hi - last > 1e-9 * step};
 }
 
-// axis(lo, hi, step).size(), counted (a step too fine to build the axis is counted all the same).
-double axis_points(double lo, double hi, double step) {
-  const double n = std::floor((hi - lo) / step + 1e-9);
-  if (!(n < 1e15)) return n + 1.0;  // beyond any grid that could run; the tail no longer counts
-  const double last = lo + static_cast<double>(static_cast<long>(n)) * step;
-  return n + 1.0 + (hi - last > 1e-9 * step ? 1.0 : 0.0);
+std::vector<double> axis(double lo, double hi, double step) {
+  const AxisLayout a = axis_layout(lo, hi, step);
+  std::vector<double> v;
+  for (long k = 0; k <= static_cast<long>(a.steps); ++k) v.push_back(lo + static_cast<double>(k) * step);
+  if (a.ends_at_hi) v.push_back(hi);
+  return v;
 }
 
 // All points of the grid spanned by the axes (row-major), evaluated in parallel.
@@ -81,7 +87,7 @@ std::vector<std::vector<double>> fine_axes(const Box& box, const Point& centre, 
 
 double coarse_grid_points(const Box& box, const std::vector<double>& coarse_step) {
   double n = 1.0;
-  for (std::size_t d = 0; d < box.dim(); ++d) n *= axis_points(box.lower[d], box.upper[d], coarse_step[d]);
+  for (std::size_t d = 0; d < box.dim(); ++d) n *= axis_layout(box.lower[d], box.upper[d], coarse_step[d]).points();
   return n;
 }
 
@@ -92,7 +98,7 @@ double fine_grid_points(const Box& box, const std::vector<double>& coarse_step, 
   double n = 1.0;
   for (std::size_t d = 0; d < box.dim(); ++d) {
     const auto [lo, hi] = fine_span(box, middle, coarse_step, d);
-    n *= axis_points(lo, hi, fine_step[d]);
+    n *= axis_layout(lo, hi, fine_step[d]).points();
   }
   return n;
 }
