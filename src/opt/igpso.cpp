@@ -7,7 +7,6 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-#include <utility>
 
 #include "pgaccs/io/errors.h"
 
@@ -102,15 +101,31 @@ namespace {
 // loader and for callers that set the fields themselves (Python's igpso()).
 struct SettingRange {
   const char* key;
+  double (*value)(const IgpsoParams&);
   double lo, hi;
   bool lo_open = false;
 };
 constexpr SettingRange kSettingRanges[] = {
-    {"swarm_size", 2, 100000},          {"iterations", 1, 1000000},          {"keep_probability", 0, 1},
-    {"cross_probability", 0, 1},        {"mutation_probability", 0, 1},      {"inertia_w", 0, 2},
-    {"cognitive_c1", 0, 4},             {"social_c2", 0, 4},                 {"velocity_max_fraction", 0, 1, true},
-    {"ga_mutation_sigma_fraction", 0, kInf}, {"aggregation_threshold", 0, kInf}, {"eq26_scale", 0, kInf},
-    {"seed", 0, 2147483647},            {"threads", 0, 1024}};
+    {"swarm_size", [](const IgpsoParams& p) { return static_cast<double>(p.swarm_size); }, 2, 100000},
+    {"iterations", [](const IgpsoParams& p) { return static_cast<double>(p.iterations); }, 1, 1000000},
+    {"keep_probability", [](const IgpsoParams& p) { return p.keep_probability; }, 0, 1},
+    {"cross_probability", [](const IgpsoParams& p) { return p.cross_probability; }, 0, 1},
+    {"mutation_probability", [](const IgpsoParams& p) { return p.mutation_probability; }, 0, 1},
+    {"inertia_w", [](const IgpsoParams& p) { return p.inertia_w; }, 0, 2},
+    {"cognitive_c1", [](const IgpsoParams& p) { return p.cognitive_c1; }, 0, 4},
+    {"social_c2", [](const IgpsoParams& p) { return p.social_c2; }, 0, 4},
+    {"velocity_max_fraction", [](const IgpsoParams& p) { return p.velocity_max_fraction; }, 0, 1, true},
+    {"ga_mutation_sigma_fraction", [](const IgpsoParams& p) { return p.ga_mutation_sigma_fraction; }, 0, kInf},
+    {"aggregation_threshold", [](const IgpsoParams& p) { return p.aggregation_threshold; }, 0, kInf},
+    {"eq26_scale", [](const IgpsoParams& p) { return p.eq26_scale; }, 0, kInf},
+    {"seed", [](const IgpsoParams& p) { return static_cast<double>(p.seed); }, 0, 2147483647},
+    {"threads", [](const IgpsoParams& p) { return static_cast<double>(p.threads); }, 0, 1024}};
+
+void check_setting(const SettingRange& r, double v) {
+  if (std::isfinite(v) && (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi) return;
+  throw IgpsoSettingError(r.key, r.hi == kInf ? fmt::format("= {} must be {} {}", v, r.lo_open ? ">" : ">=", r.lo)
+                                              : fmt::format("= {} must be in {}{}, {}]", v, r.lo_open ? "(" : "[", r.lo, r.hi));
+}
 
 }  // namespace
 
@@ -118,28 +133,11 @@ void check_igpso_setting(const std::string& key, double v) {
   const auto* r = std::find_if(std::begin(kSettingRanges), std::end(kSettingRanges),
                                [&](const SettingRange& s) { return key == s.key; });
   if (r == std::end(kSettingRanges)) throw std::logic_error("check_igpso_setting: no setting " + key);
-  if (std::isfinite(v) && (r->lo_open ? v > r->lo : v >= r->lo) && v <= r->hi) return;
-  throw IgpsoSettingError(key, r->hi == kInf ? fmt::format("= {} must be {} {}", v, r->lo_open ? ">" : ">=", r->lo)
-                                             : fmt::format("= {} must be in {}{}, {}]", v, r->lo_open ? "(" : "[", r->lo, r->hi));
+  check_setting(*r, v);
 }
 
 void validate(const IgpsoParams& p) {
-  for (const auto& [key, v] : {std::pair<const char*, double>{"swarm_size", p.swarm_size},
-                               {"iterations", p.iterations},
-                               {"keep_probability", p.keep_probability},
-                               {"cross_probability", p.cross_probability},
-                               {"mutation_probability", p.mutation_probability},
-                               {"inertia_w", p.inertia_w},
-                               {"cognitive_c1", p.cognitive_c1},
-                               {"social_c2", p.social_c2},
-                               {"velocity_max_fraction", p.velocity_max_fraction},
-                               {"ga_mutation_sigma_fraction", p.ga_mutation_sigma_fraction},
-                               {"aggregation_threshold", p.aggregation_threshold},
-                               {"eq26_scale", p.eq26_scale},
-                               {"seed", static_cast<double>(p.seed)},
-                               {"threads", p.threads}}) {
-    check_igpso_setting(key, v);
-  }
+  for (const SettingRange& r : kSettingRanges) check_setting(r, r.value(p));
   const double shares = p.keep_probability + p.cross_probability + p.mutation_probability;
   if (std::abs(shares - 1.0) > 1e-9) {  // they share out the swarm in a GA step
     throw IgpsoSettingError("mutation_probability", fmt::format("makes keep + cross + mutation = {}, which must be 1", shares));
